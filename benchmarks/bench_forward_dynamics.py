@@ -1,0 +1,276 @@
+"""Benchmark softloco's forward dynamics against Pinocchio's ABA on free-floating trees.
+
+For chains and branching trees of revolute joints on a free-flyer base (random placements and
+inertias), each size times, in the same run and after warm-up (Numba compilation):
+
+* ``pin``: ``pin.aba(model, data, q, v, tau)`` (Pinocchio's default LOCAL convention);
+* ``softloco``: the public ``softloco.forward_dynamics(model, state, joint_torque=tau)``,
+  i.e. input checks, the result dataclass and the compiled kernel;
+* ``kernel``: ``softloco.dynamics.kernels.mixed_dynamics_kernel(...)`` alone, called with arrays
+  prepared once, as an integrator would call it.
+
+Each time is the best over ``--repeat`` ``timeit`` rounds of a loop long enough to last about
+``--min-time`` seconds, divided by the loop length; the three calls are interleaved round by
+round so that a load change hits them alike. Before timing, every size checks once that
+softloco and Pinocchio agree (a wrong answer is never timed). The table gives microseconds per
+call, the ratios softloco/pin, and the log-log slope of time against body count (fit for
+n >= 50). Targets: ratio <= 1.0 from 50 bodies on, slope <= 1.1.
+
+Usage::
+
+    python benchmarks/bench_forward_dynamics.py            # 10, 50, 100, 200, 500 bodies
+    python benchmarks/bench_forward_dynamics.py --quick    # smoke run (CI)
+    python benchmarks/bench_forward_dynamics.py --sizes 50 100 --repeat 9
+"""
+
+import argparse
+import sys
+import time
+import timeit
+
+import numpy as np
+
+import softloco
+import softloco.dynamics.mixed as mixed_module
+from softloco.dynamics.kernels import mixed_dynamics_kernel
+
+try:
+    import pinocchio as pin
+except ImportError:  # the comparison needs the test extra; softloco alone is still timed
+    pin = None
+
+TOPOLOGIES = ("chain", "branching")
+FULL_SIZES = (10, 50, 100, 200, 500)
+QUICK_SIZES = (10, 50, 100)
+AGREEMENT_TOLERANCE = 1e-8
+
+
+def _rotation(rng):
+    """Uniformly random rotation (3, 3) from a normalised Gaussian quaternion (w, x, y, z)."""
+    quaternion = rng.normal(size=4)
+    w, x, y, z = quaternion / np.linalg.norm(quaternion)
+    return np.array([
+        [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+        [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+        [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
+    ])
+
+
+def _inertia(rng):
+    mass = rng.uniform(0.1, 2.0)
+    a, b, c = rng.uniform(0.05, 0.4, size=3)
+    principal = mass / 12.0 * np.array([b * b + c * c, a * a + c * c, a * a + b * b])
+    R = _rotation(rng)
+    J = R @ np.diag(principal) @ R.T
+    return mass, rng.normal(scale=0.1, size=3), 0.5 * (J + J.T)
+
+
+def build_models(n, topology, seed=0):
+    """The same random tree (base + ``n - 1`` revolute bodies) in softloco and in Pinocchio.
+
+    Returns ``(softloco model, pin model or None, rng)``. Pinocchio's joint frame is softloco's
+    body frame; its free flyer carries the base.
+    """
+    rng = np.random.default_rng(seed)
+    gravity = np.array([0.0, 0.0, -9.81])
+    builder = softloco.ModelBuilder(gravity=gravity)
+    base = _inertia(rng)
+    builder.add_base("b0", softloco.RigidInertia(*base))
+    if pin is not None:
+        pm = pin.Model()
+        pm.gravity = pin.Motion(np.concatenate([gravity, np.zeros(3)]))
+        jid = pm.addJoint(0, pin.JointModelFreeFlyer(), pin.SE3.Identity(), "j0")
+        pm.appendBodyToJoint(jid, pin.Inertia(*base), pin.SE3.Identity())
+    for k in range(1, n):
+        parent = k - 1 if topology == "chain" else int(rng.integers(0, k))
+        axis = rng.normal(size=3)
+        axis /= np.linalg.norm(axis)
+        placement = np.eye(4)
+        placement[:3, :3] = _rotation(rng)
+        placement[:3, 3] = rng.normal(scale=0.3, size=3)
+        inertia = _inertia(rng)
+        builder.add_body(f"b{k}", f"b{parent}", softloco.RevoluteJoint(axis),
+                         softloco.RigidInertia(*inertia), placement=placement)
+        if pin is not None:
+            # softloco body k is Pinocchio joint k + 1 (joint 1 is the free flyer)
+            jid = pm.addJoint(parent + 1, pin.JointModelRevoluteUnaligned(axis),
+                              pin.SE3(placement[:3, :3].copy(), placement[:3, 3].copy()), f"j{k}")
+            pm.appendBodyToJoint(jid, pin.Inertia(*inertia), pin.SE3.Identity())
+    return builder.build(), (pm if pin is not None else None), rng
+
+
+def random_inputs(model, rng):
+    base = np.eye(4)
+    base[:3, :3] = _rotation(rng)
+    base[:3, 3] = rng.normal(size=3)
+    state = softloco.State(base, rng.normal(size=6), rng.uniform(-1.5, 1.5, size=model.nv),
+                           rng.normal(size=model.nv))
+    return state, rng.normal(size=model.nv)
+
+
+def pin_configuration(state):
+    """Pinocchio (q, v) of a softloco state: q = [p, quaternion (x, y, z, w), joints]."""
+    R = state.base_pose[:3, :3]
+    quat = pin.Quaternion(R.copy())  # scalar-last storage in .coeffs()
+    q = np.concatenate([state.base_pose[:3, 3], quat.coeffs(), state.q])
+    return q, np.concatenate([state.base_twist, state.dq])
+
+
+def kernel_arguments(model, state, tau):
+    """The arrays ``softloco.forward_dynamics`` hands to ``mixed_dynamics_kernel``, recorded from
+    one public call, so the kernel is timed on exactly the inputs the public call prepares (and
+    the benchmark follows any change of the kernel's argument list)."""
+    captured = []
+    original = mixed_module.mixed_dynamics_kernel
+
+    def recorder(*args):
+        captured.append(args)
+        return original(*args)
+
+    mixed_module.mixed_dynamics_kernel = recorder
+    try:
+        softloco.forward_dynamics(model, state, joint_torque=tau)
+    finally:
+        mixed_module.mixed_dynamics_kernel = original
+    if len(captured) != 1 or original is not mixed_dynamics_kernel:
+        raise SystemExit("softloco.forward_dynamics no longer calls softloco.dynamics.kernels."
+                         "mixed_dynamics_kernel once: update the benchmark")
+    return captured[0]
+
+
+def best_times(functions, repeat, min_time):
+    """Best seconds per call of each function, over ``repeat`` rounds.
+
+    Each function gets a loop count lasting about ``min_time`` s; the rounds interleave the
+    functions (one loop of each per round), so a load change on the machine hits all of them
+    alike and the ratios stay meaningful.
+    """
+    timers, numbers = {}, {}
+    for name, function in functions.items():
+        timer = timeit.Timer(function)
+        number = 1
+        while True:
+            elapsed = timer.timeit(number)
+            if elapsed >= min_time:
+                break
+            number = max(number * 2, int(number * min_time / max(elapsed, 1e-9)) + 1)
+        timers[name], numbers[name] = timer, number
+    best = dict.fromkeys(functions, float("inf"))
+    for _ in range(repeat):
+        for name, timer in timers.items():
+            best[name] = min(best[name], timer.timeit(numbers[name]) / numbers[name])
+    return best
+
+
+def relative_error(value, reference):
+    return np.linalg.norm(value - reference) / np.linalg.norm(reference)
+
+
+def run_case(n, topology, repeat, min_time):
+    model, pm, rng = build_models(n, topology, seed=n + (0 if topology == "chain" else 7919))
+    state, tau = random_inputs(model, rng)
+    args = kernel_arguments(model, state, tau)
+
+    def public():
+        return softloco.forward_dynamics(model, state, joint_torque=tau)
+
+    def kernel():
+        return mixed_dynamics_kernel(*args)
+
+    result = public()                          # warm-up (compilation on the very first call)
+    kernel_result = kernel()
+    row = {"n": n, "topology": topology}
+    # the kernel called directly returns exactly what the public call wraps
+    if not (np.array_equal(kernel_result[0], result.base_acceleration)
+            and np.array_equal(kernel_result[1], result.joint_acceleration)):
+        raise SystemExit(f"kernel and forward_dynamics disagree ({topology}, {n} bodies)")
+    if pm is not None:
+        data = pm.createData()
+        q, v = pin_configuration(state)
+        tau_pin = np.concatenate([np.zeros(6), tau])
+        ddq_pin = pin.aba(pm, data, q, v, tau_pin)
+        row["err_base"] = relative_error(result.base_acceleration, ddq_pin[:6])
+        row["err_joint"] = relative_error(result.joint_acceleration, ddq_pin[6:])
+        if max(row["err_base"], row["err_joint"]) > AGREEMENT_TOLERANCE:
+            raise SystemExit(
+                f"softloco and Pinocchio disagree on {topology} of {n} bodies: relative error "
+                f"base {row['err_base']:.2e}, joints {row['err_joint']:.2e}"
+            )
+        functions = {"pin": lambda: pin.aba(pm, data, q, v, tau_pin)}
+    else:
+        functions = {}
+    functions.update(softloco=public, kernel=kernel)
+    row.update(best_times(functions, repeat, min_time))
+    return row
+
+
+def slope(rows, key, n_min=50):
+    points = [(r["n"], r[key]) for r in rows if r["n"] >= n_min and key in r]
+    if len(points) < 2:
+        return float("nan")
+    n, t = np.array(points, dtype=float).T
+    return float(np.polyfit(np.log(n), np.log(t), 1)[0])
+
+
+def print_table(rows):
+    has_pin = all("pin" in r for r in rows)
+    header = (f"{'bodies':>6} {'topology':>9} {'pin us':>9} {'softloco us':>12} "
+              f"{'ratio':>6} {'kernel us':>10} {'ratio':>6} {'rel err':>8}")
+    print(header)
+    print("-" * len(header))
+    for r in rows:
+        pin_us = f"{r['pin'] * 1e6:9.2f}" if has_pin else f"{'n/a':>9}"
+        ratio = f"{r['softloco'] / r['pin']:6.2f}" if has_pin else f"{'n/a':>6}"
+        kratio = f"{r['kernel'] / r['pin']:6.2f}" if has_pin else f"{'n/a':>6}"
+        err = f"{max(r['err_base'], r['err_joint']):8.1e}" if has_pin else f"{'n/a':>8}"
+        print(f"{r['n']:6d} {r['topology']:>9} {pin_us} {r['softloco'] * 1e6:12.2f} {ratio} "
+              f"{r['kernel'] * 1e6:10.2f} {kratio} {err}")
+    print()
+    print("log-log slope of time against bodies (n >= 50):")
+    for topology in TOPOLOGIES:
+        sub = [r for r in rows if r["topology"] == topology]
+        if not sub:
+            continue
+        parts = [f"{key} {slope(sub, key):.3f}" for key in ("pin", "softloco", "kernel")
+                 if has_pin or key != "pin"]
+        print(f"  {topology:>9}: " + ", ".join(parts))
+    if has_pin:
+        big = [r for r in rows if r["n"] >= 50]
+        worst = max((r["softloco"] / r["pin"] for r in big), default=float("nan"))
+        worst_kernel = max((r["kernel"] / r["pin"] for r in big), default=float("nan"))
+        worst_slope = max(slope([r for r in rows if r["topology"] == t], k)
+                          for t in TOPOLOGIES for k in ("softloco", "kernel"))
+        print()
+        print(f"targets (n >= 50): ratio <= 1.0 -> worst public {worst:.2f}, worst kernel "
+              f"{worst_kernel:.2f}; slope <= 1.1 -> worst {worst_slope:.3f}")
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--quick", action="store_true",
+                        help="smoke run: sizes 10 50 100, 3 repeats, short loops")
+    parser.add_argument("--sizes", type=int, nargs="+", help="body counts (base included)")
+    parser.add_argument("--repeat", type=int, help="timeit repeats, best kept (default 7)")
+    parser.add_argument("--min-time", type=float,
+                        help="seconds per timing loop (default 0.05, quick 0.005)")
+    parser.add_argument("--topology", choices=TOPOLOGIES, nargs="+", default=list(TOPOLOGIES))
+    args = parser.parse_args(argv)
+    sizes = args.sizes or (QUICK_SIZES if args.quick else FULL_SIZES)
+    repeat = args.repeat or (3 if args.quick else 7)
+    min_time = args.min_time or (0.005 if args.quick else 0.05)
+    if min(sizes) < 2:
+        parser.error("--sizes must be >= 2 (a base and at least one jointed body)")
+
+    print(f"softloco {softloco.__version__}, "
+          + (f"pinocchio {pin.__version__}" if pin is not None else "pinocchio not installed")
+          + f"; best of {repeat} repeats; numpy {np.__version__}; python {sys.version.split()[0]}")
+    start = time.perf_counter()
+    rows = [run_case(n, topology, repeat, min_time)
+            for topology in args.topology for n in sorted(sizes)]
+    print_table(rows)
+    print(f"\n(total {time.perf_counter() - start:.1f} s)")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,46 @@
+"""softloco: locomotion dynamics of bio-inspired robots with soft appendages.
+
+A free-floating reference body carries a tree of rigid bodies and Cosserat beams on SE(3); one
+recursive mixed Newton-Euler algorithm (Boyer, Porez, Morsli and Morel 2016, Appendix 3) gives
+the locomotion acceleration, the accelerations of torque-driven joints and the torques of
+motion-driven joints.
+"""
+
+from softloco.dynamics import (
+    DynamicsResult,
+    Invariants,
+    Kinematics,
+    center_of_mass,
+    forward_dynamics,
+    forward_kinematics,
+    invariants,
+    inverse_dynamics,
+    kinetic_energy,
+    mixed_dynamics,
+    potential_energy,
+    spatial_momentum,
+)
+from softloco.errors import ModelError, SoftlocoError, StateError
+from softloco.io.urdf import load_urdf, loads_urdf
+from softloco.model import (
+    ExponentialJoint,
+    FixedJoint,
+    Joint,
+    Model,
+    ModelBuilder,
+    PrismaticJoint,
+    RevoluteJoint,
+    RigidInertia,
+    translation,
+)
+from softloco.state import State
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "DynamicsResult", "ExponentialJoint", "FixedJoint", "Invariants", "Joint", "Kinematics",
+    "Model", "ModelBuilder", "ModelError", "PrismaticJoint", "RevoluteJoint", "RigidInertia",
+    "SoftlocoError", "State", "StateError", "center_of_mass", "forward_dynamics",
+    "forward_kinematics", "invariants", "inverse_dynamics", "kinetic_energy", "load_urdf", "loads_urdf",
+    "mixed_dynamics", "potential_energy", "spatial_momentum", "translation",
+]

@@ -1,0 +1,405 @@
+"""Compiled kernels of the mixed Newton-Euler algorithm (the paper's Appendix 3) on rigid trees.
+
+The three recursions are written in the spatial (world) frame: every twist, wrench and inertia
+of body j is expressed at the world origin with world axes. This is the algorithm of the paper's
+body-frame form (eqs. 51-73, with Ad_{g_j,i} moving quantities between neighbours); the world
+form only changes where the change of frame happens. The paper's ``M_i^+ += Ad^T Upsilon Ad``
+(eq. 62) becomes a plain sum, because parent and child quantities already share a frame, and
+each body inertia is moved to the world once, in the first recursion. Pinocchio's ABA makes the
+same choice (docs/design.md has the measured gain).
+
+Symbols (world frame unless said otherwise)
+-------------------------------------------
+V_j (6,)       spatial twist, = Ad(g_j) eta_j with eta_j the body twist [v; w]
+S_j (6, d)     joint motion subspace, = Ad(g_j) S_local (stored as d rows of S (nv, 6))
+c_j (6,)       velocity-product acceleration nu_j of eq. 55
+IA_j (6, 6)    articulated inertia M_j^+ (eqs. 56-65)
+pA_j (6,)      articulated bias wrench, = -F_j^+ of the paper
+f_j (6,)       wrench the parent exerts on body j through joint j (the paper's F_j)
+
+Small products are scalar loops with preallocated outputs: a BLAS call or an allocation costs
+more than the arithmetic on 6-vectors.
+"""
+
+import math
+
+import numba
+import numpy as np
+
+from softloco.model.joints import JOINT_EXPONENTIAL, JOINT_PRISMATIC, JOINT_REVOLUTE
+from softloco.spatial.action import (
+    Ad_inv_transpose_wrench_into,
+    Ad_inv_twist_into,
+    Ad_transpose_wrench_into,
+    Ad_twist_into,
+    ad_twist_into,
+    coad_wrench_into,
+    compose_into,
+    inertia_in_frame_into,
+    matvec6_into,
+    rigid_inertia_in_frame_into,
+)
+from softloco.spatial.lie import exp_se3, tangent_se3, tangent_se3_dot
+
+
+@numba.njit(cache=True, inline="always")
+def _copy_pose(source, out):
+    for r in range(4):
+        for col in range(4):
+            out[r, col] = source[r, col]
+
+
+@numba.njit(cache=True)
+def exponential_joint_motions(joint_kind, joint_placement, joint_basis, joint_offset, joint_dof,
+                              v_start, q, dq):
+    """Relative poses, motion subspaces and ``dS/dt dq`` of every exponential joint.
+
+    ``g = placement @ exp((offset + B q)^)``, ``S_local = T(offset + B q) B`` and
+    ``nu_local = dT/dt B dq`` (T the right tangent operator of SE(3)); rows of other joints are
+    left unset. Computed in a pass of its own so that the revolute and prismatic paths of the
+    hot loop stay free of temporaries. Returns (nb, 4, 4), (nb, 6, 6), (nb, 6) arrays.
+    """
+    nb = joint_kind.shape[0]
+    g_rel = np.empty((nb, 4, 4))
+    S_local = np.empty((nb, 6, 6))
+    nu_local = np.empty((nb, 6))
+    for j in range(1, nb):
+        if joint_kind[j] != JOINT_EXPONENTIAL:
+            continue
+        d, s = joint_dof[j], v_start[j]
+        B = np.ascontiguousarray(joint_basis[j, :, :d])
+        psi = joint_offset[j] + B @ q[s:s + d]
+        psi_dot = B @ dq[s:s + d]
+        compose_into(joint_placement[j], exp_se3(psi), g_rel[j])
+        S_local[j, :, :d] = tangent_se3(psi) @ B
+        nu_local[j] = tangent_se3_dot(psi, psi_dot) @ psi_dot
+    return g_rel, S_local, nu_local
+
+
+@numba.njit(cache=True, inline="always")
+def joint_motion_into(kind, placement, basis, q, g_rel, S_local, nu_local):
+    """Relative pose, motion subspace and velocity-product acceleration of a fixed, revolute or
+    prismatic joint (exponential joints: :func:`exponential_joint_motions`).
+
+    Parameters
+    ----------
+    kind : int            ``JOINT_*`` code.
+    placement : (4, 4)    joint frame in the parent frame.
+    basis : (6, 6)        motion basis B (first column used), child frame.
+    q : (dof,)            joint coordinates.
+
+    Outputs (written)
+    -----------------
+    g_rel : (4, 4)        child frame in the parent frame, ``placement @ exp((B q)^)``.
+    S_local : (6, 6)      first column: body-frame motion subspace (relative twist
+                          ``S_local @ dq``).
+    nu_local : (6,)       ``dS_local/dt @ dq``: zero, S is constant for these joints.
+    """
+    for r in range(6):
+        nu_local[r] = 0.0
+    if kind == JOINT_REVOLUTE:
+        # placement @ exp(theta a^), exp(theta a^) = cos I + sin a^ + (1 - cos) a a^T, |a| = 1
+        a0, a1, a2 = basis[3, 0], basis[4, 0], basis[5, 0]
+        cos, sin = math.cos(q[0]), math.sin(q[0])
+        vers = 1.0 - cos
+        r00, r01, r02 = cos + vers * a0 * a0, vers * a0 * a1 - sin * a2, vers * a0 * a2 + sin * a1
+        r10, r11, r12 = vers * a1 * a0 + sin * a2, cos + vers * a1 * a1, vers * a1 * a2 - sin * a0
+        r20, r21, r22 = vers * a2 * a0 - sin * a1, vers * a2 * a1 + sin * a0, cos + vers * a2 * a2
+        for r in range(3):
+            p0, p1, p2 = placement[r, 0], placement[r, 1], placement[r, 2]
+            g_rel[r, 0] = p0 * r00 + p1 * r10 + p2 * r20
+            g_rel[r, 1] = p0 * r01 + p1 * r11 + p2 * r21
+            g_rel[r, 2] = p0 * r02 + p1 * r12 + p2 * r22
+            g_rel[r, 3] = placement[r, 3]
+            g_rel[3, r] = 0.0
+        g_rel[3, 3] = 1.0
+    elif kind == JOINT_PRISMATIC:
+        _copy_pose(placement, g_rel)
+        for r in range(3):
+            g_rel[r, 3] += (placement[r, 0] * basis[0, 0] + placement[r, 1] * basis[1, 0]
+                            + placement[r, 2] * basis[2, 0]) * q[0]
+    else:
+        _copy_pose(placement, g_rel)
+    for r in range(6):
+        S_local[r, 0] = basis[r, 0]
+
+
+@numba.njit(cache=True)
+def tree_kinematics(parent, joint_kind, joint_placement, joint_basis, joint_offset, joint_dof,
+                    v_start, base_pose, base_twist, q, dq):
+    """First forward recursion (eqs. 51, 52, 55): poses, twists and joint terms of every body.
+
+    Returns
+    -------
+    poses : (nb, 4, 4)  g_j, body to world.
+    V : (nb, 6)         spatial twists, world frame at the world origin (``Ad(g_j) eta_j``).
+    S : (nv, 6)         world-frame motion subspaces, one row per joint velocity: row
+                        ``v_start[j] + k`` is the k-th column of S_j.
+    c : (nb, 6)         velocity-product accelerations nu_j, world frame.
+    """
+    nb = parent.shape[0]
+    poses = np.empty((nb, 4, 4))
+    V = np.empty((nb, 6))
+    S = np.empty((q.shape[0], 6))
+    c = np.zeros((nb, 6))
+    g_rel = np.empty((4, 4))
+    S_local = np.empty((6, 6))
+    nu_local = np.empty(6)
+    relative_twist = np.empty(6)
+    scratch = np.empty(6)
+    exp_g, exp_S, exp_nu = exponential_joint_motions(
+        joint_kind, joint_placement, joint_basis, joint_offset, joint_dof, v_start, q, dq
+    )
+    poses[0] = base_pose
+    Ad_twist_into(base_pose, base_twist, V[0])
+    for j in range(1, nb):
+        i = parent[j]
+        d, s = joint_dof[j], v_start[j]
+        if joint_kind[j] == JOINT_EXPONENTIAL:
+            _copy_pose(exp_g[j], g_rel)
+            for r in range(6):
+                nu_local[r] = exp_nu[j, r]
+                for k in range(d):
+                    S_local[r, k] = exp_S[j, r, k]
+        else:
+            joint_motion_into(joint_kind[j], joint_placement[j], joint_basis[j], q[s:s + d],
+                              g_rel, S_local, nu_local)
+        compose_into(poses[i], g_rel, poses[j])                              # eq. 51
+        for r in range(6):
+            relative_twist[r] = 0.0
+        for k in range(d):
+            Ad_twist_into(poses[j], S_local[:, k], S[s + k])
+            for r in range(6):
+                relative_twist[r] += S[s + k, r] * dq[s + k]
+        for r in range(6):
+            V[j, r] = V[i, r] + relative_twist[r]                            # eq. 52
+        ad_twist_into(V[j], relative_twist, c[j])                            # eq. 55
+        if d > 0 and joint_kind[j] == JOINT_EXPONENTIAL:
+            Ad_twist_into(poses[j], nu_local, scratch)
+            for r in range(6):
+                c[j, r] += scratch[r]
+    return poses, V, S, c
+
+
+@numba.njit(cache=True)
+def _add_world_inertias(poses, added_inertia, IA):
+    """IA[j] += Ad(g_j)^-T added_inertia[j] Ad(g_j)^-1 for every body (added mass, world frame)."""
+    added = np.empty((6, 6))
+    for j in range(poses.shape[0]):
+        inertia_in_frame_into(poses[j], added_inertia[j], added)
+        for r in range(6):
+            for col in range(6):
+                IA[j, r, col] += added[r, col]
+
+
+@numba.njit(cache=True, inline="always")
+def _spd_inverse(D, d, out, work):
+    """out[:d, :d] = inverse of the symmetric positive definite D[:d, :d] (Gauss-Jordan without
+    pivoting, stable for SPD matrices); ``work`` is a (6, 6) scratch array."""
+    for r in range(d):
+        for col in range(d):
+            work[r, col] = D[r, col]
+            out[r, col] = 0.0
+        out[r, r] = 1.0
+    for k in range(d):
+        pivot = 1.0 / work[k, k]
+        for col in range(d):
+            work[k, col] *= pivot
+            out[k, col] *= pivot
+        for r in range(d):
+            if r != k:
+                factor = work[r, k]
+                for col in range(d):
+                    work[r, col] -= factor * work[k, col]
+                    out[r, col] -= factor * out[k, col]
+
+
+@numba.njit(cache=True)
+def mixed_dynamics_kernel(
+    parent, joint_kind, joint_placement, joint_basis, joint_offset, joint_dof, v_start,
+    body_mass, body_com, body_rotational_inertia, gravity,
+    base_pose, base_twist, q, dq, imposed, ddq_imposed, tau_imposed,
+    external_wrench, added_inertia,
+):
+    """Mixed forward/inverse dynamics of a free-floating tree (Appendix 3, rigid bodies).
+
+    Model arrays are those of :class:`softloco.model.Model` (``body_com`` (nb, 3) m and
+    ``body_rotational_inertia`` (nb, 3, 3) kg m^2 about the centre of mass, body frame).
+
+    Parameters
+    ----------
+    base_pose : (4, 4)         g_0, reference body to world.
+    base_twist : (6,)          eta_0, body frame [m/s; rad/s].
+    q, dq : (nv,)              joint coordinates and velocities.
+    imposed : (nv,) bool       bo(j): True where the acceleration is imposed.
+    ddq_imposed : (nv,)        imposed accelerations (read where ``imposed``).
+    tau_imposed : (nv,)        imposed torques (read where not ``imposed``).
+    external_wrench : (nb, 6)  external wrench on each body, body frame, about the body origin;
+                               an empty (0, 6) array for none.
+    added_inertia : (nb, 6, 6) acceleration-dependent load ``-A_j eta_dot_j``, body frame; an
+                               empty (0, 6, 6) array for none.
+
+    Returns
+    -------
+    base_acceleration : (6,)   d eta_0/dt, body frame.
+    ddq : (nv,)                joint accelerations.
+    tau : (nv,)                joint torques (generalised forces).
+    body_wrench : (nb, 6)      wrench from the parent onto body j through joint j, body frame.
+    body_acceleration : (nb, 6) d eta_j/dt, body frame.
+    poses : (nb, 4, 4)         g_j.
+    """
+    nb = parent.shape[0]
+    poses, V, S, c = tree_kinematics(
+        parent, joint_kind, joint_placement, joint_basis, joint_offset, joint_dof, v_start,
+        base_pose, base_twist, q, dq,
+    )
+    IA = np.empty((nb, 6, 6))
+    pA = np.empty((nb, 6))
+    momentum = np.empty(6)
+    wrench = np.empty(6)
+    for j in range(nb):
+        rigid_inertia_in_frame_into(poses[j], body_mass[j], body_com[j],
+                                    body_rotational_inertia[j], IA[j])
+        matvec6_into(IA[j], V[j], momentum)
+        coad_wrench_into(V[j], momentum, pA[j])
+        # eq. 53, bias = -(coad(V) M V + gravity + F_ext); gravity wrench = M [g; 0]
+        for r in range(6):
+            pA[j, r] = -pA[j, r] - (IA[j, r, 0] * gravity[0] + IA[j, r, 1] * gravity[1]
+                                    + IA[j, r, 2] * gravity[2])
+        if external_wrench.shape[0] > 0:
+            Ad_inv_transpose_wrench_into(poses[j], external_wrench[j], wrench)
+            for r in range(6):
+                pA[j, r] -= wrench[r]
+
+    if added_inertia.shape[0] > 0:
+        _add_world_inertias(poses, added_inertia, IA)
+
+    # Backward recursion (eqs. 56-66).
+    # per joint velocity v = v_start[j] + a: U[v] = column a of M^+ S_j, u[v], D_inv[v, :d] = row
+    # a of k^-1
+    nv = q.shape[0]
+    U = np.empty((nv, 6))
+    D_inv = np.empty((nv, 6))
+    u = np.empty(nv)
+    D = np.empty((6, 6))
+    W = np.empty((6, 6))
+    gamma = np.empty(6)
+    scratch = np.empty(6)
+    for j in range(nb - 1, 0, -1):
+        i = parent[j]
+        d, s = joint_dof[j], v_start[j]
+        if d == 0 or imposed[s]:
+            # bo(j) = 1: Upsilon = M_j^+, gamma = zeta_j (eqs. 56-57)
+            for r in range(6):
+                gamma[r] = c[j, r]
+                for k in range(d):
+                    gamma[r] += S[s + k, r] * ddq_imposed[s + k]
+            matvec6_into(IA[j], gamma, scratch)
+            for r in range(6):
+                pA[i, r] += pA[j, r] + scratch[r]                           # eq. 65
+                for col in range(6):
+                    IA[i, r, col] += IA[j, r, col]                          # eq. 62
+            continue
+        # bo(j) = 0 (eqs. 58-61): U = M^+ A, k = A^T M^+ A, u = tau + A^T F^+
+        for k in range(d):
+            matvec6_into(IA[j], S[s + k], U[s + k])
+        for a in range(d):
+            u[s + a] = tau_imposed[s + a]
+            for r in range(6):
+                u[s + a] -= S[s + a, r] * pA[j, r]
+            for b in range(d):
+                D[a, b] = 0.0
+                for r in range(6):
+                    D[a, b] += S[s + a, r] * U[s + b, r]
+        if d == 1:
+            D_inv[s, 0] = 1.0 / D[0, 0]
+        else:
+            _spd_inverse(D, d, D_inv[s:s + d], W)
+        # W = U k^-1; Ia = M^+ - W U^T (eqs. 59-60);
+        # pa = p^A + Ia c + W u = p^A + M^+ c + W (u - U^T c) (eqs. 61, 65)
+        for r in range(6):
+            for b in range(d):
+                W[r, b] = 0.0
+                for a in range(d):
+                    W[r, b] += U[s + a, r] * D_inv[s + a, b]
+        for a in range(d):
+            gamma[a] = u[s + a]
+            for r in range(6):
+                gamma[a] -= U[s + a, r] * c[j, r]
+        matvec6_into(IA[j], c[j], scratch)
+        for r in range(6):
+            bias = pA[j, r] + scratch[r]
+            for a in range(d):
+                bias += W[r, a] * gamma[a]
+            pA[i, r] += bias
+            for col in range(6):
+                update = 0.0
+                for a in range(d):
+                    update += W[r, a] * U[s + a, col]
+                IA[i, r, col] += IA[j, r, col] - update                     # eq. 62
+
+    # Locomotion model (eq. 22): M_0^+ A_0 = F_0^+ = -pA_0.
+    A = np.empty((nb, 6))
+    base_inverse = np.empty((6, 6))
+    _spd_inverse(IA[0], 6, base_inverse, W)
+    matvec6_into(base_inverse, pA[0], A[0])
+    A[0] = -A[0]
+
+    # Second forward recursion (eqs. 69-72).
+    ddq = ddq_imposed.copy()
+    tau = tau_imposed.copy()
+    body_wrench = np.zeros((nb, 6))
+    body_acceleration = np.empty((nb, 6))
+    Ad_inv_twist_into(poses[0], A[0], body_acceleration[0])
+    a = np.empty(6)
+    f = np.empty(6)
+    for j in range(1, nb):
+        d, s = joint_dof[j], v_start[j]
+        for r in range(6):
+            a[r] = A[parent[j], r] + c[j, r]                                # eq. 69
+        if d > 0 and not imposed[s]:
+            for b in range(d):                                              # eq. 71
+                scratch[b] = u[s + b]
+                for r in range(6):
+                    scratch[b] -= U[s + b, r] * a[r]
+            for b in range(d):
+                ddq[s + b] = 0.0
+                for k in range(d):
+                    ddq[s + b] += D_inv[s + b, k] * scratch[k]
+        for r in range(6):
+            for k in range(d):
+                a[r] += S[s + k, r] * ddq[s + k]                            # eq. 72
+            A[j, r] = a[r]
+        matvec6_into(IA[j], a, f)
+        for r in range(6):
+            f[r] += pA[j, r]
+        if d > 0 and imposed[s]:
+            for k in range(d):                                              # eq. 70
+                tau[s + k] = 0.0
+                for r in range(6):
+                    tau[s + k] += S[s + k, r] * f[r]
+        Ad_transpose_wrench_into(poses[j], f, body_wrench[j])
+        Ad_inv_twist_into(poses[j], a, body_acceleration[j])
+    return body_acceleration[0].copy(), ddq, tau, body_wrench, body_acceleration, poses
+
+
+@numba.njit(cache=True)
+def acceleration_kernel(
+    parent, joint_kind, joint_placement, joint_basis, joint_offset, joint_dof, v_start,
+    body_mass, body_com, body_rotational_inertia, gravity,
+    base_pose, base_twist, q, dq, imposed, ddq_imposed, tau_imposed,
+    external_wrench, added_inertia,
+):
+    """The accelerations of :func:`mixed_dynamics_kernel` only, as one (6 + nv,) array
+    ``[d eta_0/dt; ddq]``: the right-hand side an integrator needs, without boxing the other
+    outputs into Python objects (about 2 us saved per call)."""
+    base_acceleration, ddq, _, _, _, _ = mixed_dynamics_kernel(
+        parent, joint_kind, joint_placement, joint_basis, joint_offset, joint_dof, v_start,
+        body_mass, body_com, body_rotational_inertia, gravity,
+        base_pose, base_twist, q, dq, imposed, ddq_imposed, tau_imposed,
+        external_wrench, added_inertia,
+    )
+    out = np.empty(6 + ddq.shape[0])
+    out[:6] = base_acceleration
+    out[6:] = ddq
+    return out

@@ -1,0 +1,128 @@
+"""Mixed, forward and inverse dynamics of a free-floating tree (the paper's Appendix 3)."""
+
+from typing import NamedTuple
+
+import numpy as np
+
+from softloco.dynamics.kernels import mixed_dynamics_kernel
+from softloco.errors import StateError, field_error
+from softloco.state import check_state_for
+from softloco.validation import as_float_array
+
+
+class DynamicsResult(NamedTuple):
+    """What one evaluation of the dynamics returns.
+
+    Attributes
+    ----------
+    base_acceleration : (6,) array
+        d eta_0/dt of the reference body, body frame, ``[m/s^2; rad/s^2]`` (the locomotion
+        acceleration of eq. 22).
+    joint_acceleration : (nv,) array
+        Joint accelerations: the imposed ones and those computed (eq. 71).
+    joint_torque : (nv,) array
+        Joint torques (generalised forces): the imposed ones and those computed (eq. 70).
+    body_wrench : (nb, 6) array
+        Wrench ``[N; N m]`` that each body's parent exerts on it through its joint, body frame,
+        about the body origin (the reaction torques of the paper's Fig. 6b). Row 0 is zero.
+    body_acceleration : (nb, 6) array
+        d eta_j/dt of every body, body frame.
+    body_pose : (nb, 4, 4) array
+        g_j of every body.
+    """
+
+    base_acceleration: np.ndarray
+    joint_acceleration: np.ndarray
+    joint_torque: np.ndarray
+    body_wrench: np.ndarray
+    body_acceleration: np.ndarray
+    body_pose: np.ndarray
+
+
+def _vector_or_zero(value, n, field):
+    return np.zeros(n) if value is None else as_float_array(value, (n,), field, copy=False)
+
+
+_NO_WRENCH = np.zeros((0, 6))
+_NO_INERTIA = np.zeros((0, 6, 6))
+_NO_WRENCH.setflags(write=False)
+_NO_INERTIA.setflags(write=False)
+
+
+def _imposed_mask(model, imposed):
+    if imposed is None:
+        return np.zeros(model.nv, dtype=np.bool_)
+    mask = np.asarray(imposed)
+    if mask.shape != (model.nv,) or mask.dtype != np.bool_:
+        raise field_error(StateError, "imposed", imposed, f"must be a bool array of shape ({model.nv},)")
+    for j in model.multi_dof_bodies:
+        start, dof = model.v_start[j], model.joint_dof[j]
+        if mask[start:start + dof].any() != mask[start:start + dof].all():
+            raise field_error(
+                StateError, "imposed", mask[start:start + dof].tolist(),
+                f"joint {model.joint_name_of_body(j)!r} must be imposed or free as a whole",
+            )
+    return mask
+
+
+def mixed_dynamics(model, state, imposed=None, joint_acceleration=None, joint_torque=None,
+                   external_wrench=None, added_inertia=None):
+    """Solve the mixed dynamics: imposed joints get torques, free joints get accelerations.
+
+    Parameters
+    ----------
+    model : Model
+    state : State
+    imposed : (nv,) bool array, optional
+        ``bo(j)``: True where the joint acceleration is imposed and its torque computed; False
+        where the torque is imposed and its acceleration computed. All False by default.
+    joint_acceleration : (nv,) array, optional
+        Imposed joint accelerations (read where ``imposed``); zero by default.
+    joint_torque : (nv,) array, optional
+        Imposed joint torques (read where not ``imposed``); zero by default.
+    external_wrench : (nb, 6) array, optional
+        External wrench on each body, body frame, about the body origin, ``[N; N m]``.
+        Gravity is added from ``model.gravity``; do not include it here.
+    added_inertia : (nb, 6, 6) array, optional
+        Acceleration-dependent load per body: the load is ``-added_inertia[j] @ eta_dot_j``
+        (body frame). It enters the articulated inertias exactly (added mass).
+
+    Returns
+    -------
+    DynamicsResult
+        The base (locomotion) acceleration, all joint accelerations and torques, and the
+        wrenches bodies transmit through their joints.
+    """
+    check_state_for(model, state)
+    mask = _imposed_mask(model, imposed)
+    ddq = _vector_or_zero(joint_acceleration, model.nv, "joint_acceleration")
+    tau = _vector_or_zero(joint_torque, model.nv, "joint_torque")
+    wrench = (_NO_WRENCH if external_wrench is None
+              else as_float_array(external_wrench, (model.nb, 6), "external_wrench", copy=False))
+    added = (_NO_INERTIA if added_inertia is None
+             else as_float_array(added_inertia, (model.nb, 6, 6), "added_inertia", copy=False))
+    return DynamicsResult(*mixed_dynamics_kernel(
+        model.parent, model.joint_kind, model.joint_placement, model.joint_basis,
+        model.joint_offset, model.joint_dof, model.v_start, model.body_mass, model.body_com,
+        model.body_rotational_inertia, model.gravity,
+        state.base_pose, state.base_twist, state.q, state.dq, mask, ddq, tau,
+        wrench, added,
+    ))
+
+
+def forward_dynamics(model, state, joint_torque=None, external_wrench=None, added_inertia=None):
+    """Forward dynamics: every joint torque imposed; see :func:`mixed_dynamics` for arguments."""
+    return mixed_dynamics(model, state, imposed=None, joint_torque=joint_torque,
+                          external_wrench=external_wrench, added_inertia=added_inertia)
+
+
+def inverse_dynamics(model, state, joint_acceleration=None, external_wrench=None,
+                     added_inertia=None):
+    """Inverse dynamics of a free-floating system: every joint acceleration imposed.
+
+    The base acceleration is still an output: it is the motion the reference body takes when the
+    joints follow ``joint_acceleration``. See :func:`mixed_dynamics` for arguments.
+    """
+    return mixed_dynamics(model, state, imposed=np.ones(model.nv, dtype=np.bool_),
+                          joint_acceleration=joint_acceleration,
+                          external_wrench=external_wrench, added_inertia=added_inertia)

@@ -1,0 +1,179 @@
+"""Python builder of a mobile multibody system: a reference body and a tree of bodies."""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from softloco.errors import ModelError, field_error
+from softloco.model.inertia import RigidInertia
+from softloco.model.joints import JOINT_FREE, Joint
+from softloco.model.model import Model
+from softloco.validation import as_float_array, as_rigid_transform
+
+
+@dataclass(frozen=True)
+class BodyDescription:
+    """One body of the tree as the user described it (before compilation)."""
+
+    name: str
+    parent: str | None
+    joint: Joint | None
+    joint_name: str | None
+    placement: np.ndarray
+    inertia: RigidInertia
+
+
+class ModelBuilder:
+    """Describe a free-floating tree body by body, then ``build()`` a :class:`Model`.
+
+    Parameters
+    ----------
+    gravity : (3,) array
+        Gravitational acceleration in the world frame, m/s^2. Applied as body wrenches.
+
+    Example
+    -------
+    >>> b = ModelBuilder(gravity=(0, 0, -9.81))
+    >>> b.add_base("torso", RigidInertia(1.0, rotational_inertia=np.eye(3) * 1e-2))
+    >>> b.add_body("arm", parent="torso", joint=RevoluteJoint((0, 0, 1)),
+    ...            inertia=RigidInertia(0.2, com=(0.1, 0, 0), rotational_inertia=np.eye(3) * 1e-4),
+    ...            placement=translation((0.2, 0, 0)))
+    >>> model = b.build()
+    """
+
+    def __init__(self, gravity=(0.0, 0.0, -9.81)):
+        self.gravity = as_float_array(gravity, (3,), "gravity", ModelError)
+        self._bodies = []
+        self._names = set()
+        self._joint_names = set()
+        self._frames = {}
+
+    def add_base(self, name, inertia):
+        """Add the free-floating reference body (body 0); must be called first and once."""
+        if self._bodies:
+            raise field_error(ModelError, "base", name, "the base must be added first and only once")
+        self._check_name(name)
+        self._bodies.append(
+            BodyDescription(name, None, None, None, np.eye(4), _check_inertia(inertia, name))
+        )
+        self._names.add(name)
+        return name
+
+    def add_body(self, name, parent, joint, inertia, placement=None, joint_name=None):
+        """Add a body attached to ``parent`` by ``joint``.
+
+        Parameters
+        ----------
+        name : str
+            Unique body name.
+        parent : str
+            Name of a body already added.
+        joint : Joint
+            From :func:`FixedJoint`, :func:`RevoluteJoint`, :func:`PrismaticJoint`,
+            :func:`ExponentialJoint`.
+        inertia : RigidInertia
+            Inertia in the body frame (the joint's child frame).
+        placement : (4, 4) array, optional
+            Pose of the joint frame in the parent body frame; identity by default.
+        joint_name : str, optional
+            Name of the joint; ``name`` by default.
+        """
+        if not self._bodies:
+            raise field_error(ModelError, "parent", parent, "add the base before other bodies")
+        self._check_name(name)
+        if parent not in self._names:
+            raise field_error(ModelError, "parent", parent, f"no body of that name (body {name!r})")
+        if not isinstance(joint, Joint):
+            raise field_error(ModelError, "joint", joint, f"must be a softloco Joint (body {name!r})")
+        joint_name = name if joint_name is None else joint_name
+        if not isinstance(joint_name, str) or not joint_name or joint_name in self._joint_names:
+            raise field_error(ModelError, "joint_name", joint_name, "must be a new non-empty string")
+        placement = np.eye(4) if placement is None else as_rigid_transform(
+            placement, f"placement of body {name!r}", ModelError
+        )
+        description = BodyDescription(
+            name, parent, joint, joint_name, placement, _check_inertia(inertia, name)
+        )
+        # register the names only once every check has passed, so a failed call can be retried
+        self._names.add(name)
+        self._joint_names.add(joint_name)
+        self._bodies.append(description)
+        return name
+
+    def add_frame(self, name, body, placement=None):
+        """Name a frame rigidly attached to ``body`` at ``placement`` (4x4, body frame).
+
+        Frames carry no inertia; they mark points of interest (sensors, merged URDF links).
+        """
+        if body not in self._names:
+            raise field_error(ModelError, "body", body, f"no body of that name (frame {name!r})")
+        if not isinstance(name, str) or not name or name in self._frames or name in self._names:
+            raise field_error(ModelError, "frame name", name, "must be a new non-empty string")
+        placement = np.eye(4) if placement is None else as_rigid_transform(
+            placement, f"placement of frame {name!r}", ModelError
+        )
+        self._frames[name] = (body, placement)
+        return name
+
+    def _check_name(self, name):
+        if not isinstance(name, str) or not name:
+            raise field_error(ModelError, "name", name, "must be a non-empty string")
+        if name in self._names or name in self._frames:
+            raise field_error(ModelError, "name", name, "is already used by another body or frame")
+
+    def build(self):
+        """Compile the description into an immutable :class:`Model` of flat arrays."""
+        if not self._bodies:
+            raise ModelError("the model has no base: call add_base first")
+        index = {body.name: j for j, body in enumerate(self._bodies)}
+        nb = len(self._bodies)
+        parent = np.full(nb, -1, dtype=np.int64)
+        joint_kind = np.full(nb, JOINT_FREE, dtype=np.int64)
+        joint_placement = np.tile(np.eye(4), (nb, 1, 1))
+        joint_basis = np.zeros((nb, 6, 6))
+        joint_offset = np.zeros((nb, 6))
+        joint_dof = np.zeros(nb, dtype=np.int64)
+        body_inertia = np.zeros((nb, 6, 6))
+        body_com = np.zeros((nb, 3))
+        body_rotational_inertia = np.zeros((nb, 3, 3))
+        for j, body in enumerate(self._bodies):
+            body_inertia[j] = body.inertia.matrix()
+            body_com[j] = body.inertia.com
+            body_rotational_inertia[j] = body.inertia.rotational_inertia
+            if j == 0:
+                continue
+            parent[j] = index[body.parent]
+            joint_kind[j] = body.joint.kind
+            joint_placement[j] = body.placement
+            joint_dof[j] = body.joint.dof
+            joint_basis[j, :, : body.joint.dof] = body.joint.basis
+            joint_offset[j] = body.joint.offset
+        return Model(
+            body_names=tuple(body.name for body in self._bodies),
+            joint_names_all=tuple(body.joint_name for body in self._bodies),
+            parent=parent,
+            joint_kind=joint_kind,
+            joint_placement=joint_placement,
+            joint_basis=joint_basis,
+            joint_offset=joint_offset,
+            joint_dof=joint_dof,
+            body_inertia=body_inertia,
+            body_com=body_com,
+            body_rotational_inertia=body_rotational_inertia,
+            gravity=self.gravity.copy(),
+            descriptions=tuple(self._bodies),
+            frames={name: (index[body], placement) for name, (body, placement) in self._frames.items()},
+        )
+
+
+def _check_inertia(inertia, name):
+    if not isinstance(inertia, RigidInertia):
+        raise field_error(ModelError, "inertia", inertia, f"must be a RigidInertia (body {name!r})")
+    return inertia
+
+
+def translation(p):
+    """(4, 4) pure translation by ``p`` (3,) m."""
+    g = np.eye(4)
+    g[:3, 3] = as_float_array(p, (3,), "translation", ModelError)
+    return g

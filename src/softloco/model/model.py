@@ -1,0 +1,109 @@
+"""The compiled model: an immutable set of flat arrays that the Numba kernels read."""
+
+import numpy as np
+
+from softloco.errors import ModelError, field_error
+
+
+class Model:
+    """A free-floating tree of bodies, compiled to flat arrays. Built by :class:`ModelBuilder`.
+
+    Bodies are numbered parent-before-child; body 0 is the free-floating reference body. Body
+    ``j > 0`` is attached to ``parent[j]`` by joint ``j``: its frame is
+    ``g_j = g_parent @ joint_placement[j] @ exp((joint_offset[j] + B_j q_j)^)``, with ``B_j`` the
+    first ``joint_dof[j]`` columns of ``joint_basis[j]``.
+
+    Attributes
+    ----------
+    nb : int
+        Number of bodies, reference body included.
+    nq, nv : int
+        Number of joint coordinates and velocities (equal; the base pose is not in q).
+    body_names, joint_names : tuple of str
+        All bodies in order; the joints that have degrees of freedom, in the order of q.
+    parent : (nb,) int64
+        Parent body index, -1 for the base.
+    joint_kind : (nb,) int64
+        ``JOINT_*`` codes of :mod:`softloco.model.joints` (``JOINT_FREE`` for the base).
+    joint_placement : (nb, 4, 4) float64
+        Joint frame in the parent body frame at q = 0.
+    joint_basis : (nb, 6, 6) float64
+        Motion basis, first ``joint_dof[j]`` columns used, child frame.
+    joint_offset : (nb, 6) float64
+        Joint twist at q = 0.
+    joint_dof : (nb,) int64
+        Degrees of freedom per joint (0 for fixed joints and for the base).
+    v_start : (nb,) int64
+        Index in q of each joint's first coordinate.
+    body_inertia : (nb, 6, 6) float64
+        Spatial inertia of each body about its frame origin, body frame, ``[linear; angular]``.
+    body_mass : (nb,) float64
+        Masses, kg.
+    body_com : (nb, 3) float64
+        Centres of mass in the body frames, m.
+    body_rotational_inertia : (nb, 3, 3) float64
+        Rotational inertias about the centres of mass, body axes, kg m^2.
+    gravity : (3,) float64
+        World-frame gravitational acceleration, m/s^2.
+    frames : dict
+        Named frames ``{name: (body index, (4, 4) placement in the body frame)}``.
+    """
+
+    def __init__(self, *, body_names, joint_names_all, parent, joint_kind, joint_placement,
+                 joint_basis, joint_offset, joint_dof, body_inertia, body_com,
+                 body_rotational_inertia, gravity, descriptions=(), frames=None):
+        self.body_names = tuple(body_names)
+        self.nb = len(self.body_names)
+        self.nv = int(joint_dof.sum())
+        self.nq = self.nv
+        self.parent = parent
+        self.joint_kind = joint_kind
+        self.joint_placement = joint_placement
+        self.joint_basis = joint_basis
+        self.joint_offset = joint_offset
+        self.joint_dof = joint_dof
+        self.v_start = np.concatenate(([0], np.cumsum(joint_dof)[:-1])).astype(np.int64)
+        self.body_inertia = body_inertia
+        self.body_mass = body_inertia[:, 0, 0].copy()
+        self.body_com = body_com
+        self.body_rotational_inertia = body_rotational_inertia
+        self.gravity = gravity
+        self.descriptions = descriptions
+        self.frames = dict(frames or {})
+        self._joint_names_all = tuple(joint_names_all)
+        self.joint_names = tuple(
+            name for name, dof in zip(joint_names_all, joint_dof, strict=True) if dof > 0
+        )
+        self.multi_dof_bodies = tuple(int(j) for j in np.flatnonzero(joint_dof > 1))
+        for array in (parent, joint_kind, joint_placement, joint_basis, joint_offset, joint_dof,
+                      self.v_start, body_inertia, self.body_mass, body_com,
+                      body_rotational_inertia, gravity):
+            array.setflags(write=False)
+
+
+    @property
+    def total_mass(self):
+        return float(self.body_mass.sum())
+
+    def body_index(self, name):
+        """Index of the body called ``name``."""
+        try:
+            return self.body_names.index(name)
+        except ValueError:
+            raise field_error(ModelError, "body name", name, f"not in {list(self.body_names)}")
+
+    def joint_name_of_body(self, j):
+        """Name of the joint that attaches body ``j`` to its parent."""
+        return self._joint_names_all[j]
+
+    def joint_slice(self, name):
+        """Slice of q (and v) holding the coordinates of the joint called ``name``."""
+        try:
+            j = self._joint_names_all.index(name)
+        except ValueError:
+            raise field_error(ModelError, "joint name", name, f"not in {list(self.joint_names)}")
+        start = int(self.v_start[j])
+        return slice(start, start + int(self.joint_dof[j]))
+
+    def __repr__(self):
+        return f"Model(bodies={self.nb}, nv={self.nv}, joints={list(self.joint_names)[:6]}...)"

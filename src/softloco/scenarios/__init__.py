@@ -1,0 +1,1 @@
+"""Ready-made systems: the paper's applications and demonstrations."""

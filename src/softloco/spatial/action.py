@@ -1,0 +1,144 @@
+"""Actions of SE(3) and se(3) on twists, wrenches and inertias, written into output arrays.
+
+These are the hot-path forms of ``Ad(g) @ x``, ``ad(x) @ y``, ``coad(x) @ f`` and of moving a
+6x6 inertia between frames, used by the recursive algorithms; each equals the product with the
+corresponding matrix of :mod:`softloco.spatial.lie`. They use scalar loops (no BLAS call, no
+allocation) because on 3- and 6-vectors the call overhead of a BLAS routine dominates.
+Twists are ``[v; w]`` and wrenches ``[f; m]``; ``g`` is a (4, 4) pose (body to reference frame).
+Outputs must not alias inputs.
+"""
+
+import numba
+import numpy as np
+
+
+@numba.njit(cache=True, inline="always")
+def compose_into(a, b, out):
+    """out = a @ b for (4, 4) rigid transformations."""
+    for r in range(3):
+        for col in range(4):
+            out[r, col] = a[r, 0] * b[0, col] + a[r, 1] * b[1, col] + a[r, 2] * b[2, col]
+        out[r, 3] += a[r, 3]
+    out[3, 0] = out[3, 1] = out[3, 2] = 0.0
+    out[3, 3] = 1.0
+
+
+@numba.njit(cache=True, inline="always")
+def matvec6_into(M, x, out):
+    """out = M @ x for a (6, 6) matrix."""
+    for r in range(6):
+        out[r] = (M[r, 0] * x[0] + M[r, 1] * x[1] + M[r, 2] * x[2]
+                  + M[r, 3] * x[3] + M[r, 4] * x[4] + M[r, 5] * x[5])
+
+
+@numba.njit(cache=True, inline="always")
+def Ad_twist_into(g, x, out):
+    """out = Ad(g) @ x for a twist x (6,): (R v + p x R w, R w)."""
+    for r in range(3):
+        out[3 + r] = g[r, 0] * x[3] + g[r, 1] * x[4] + g[r, 2] * x[5]
+        out[r] = g[r, 0] * x[0] + g[r, 1] * x[1] + g[r, 2] * x[2]
+    out[0] += g[1, 3] * out[5] - g[2, 3] * out[4]
+    out[1] += g[2, 3] * out[3] - g[0, 3] * out[5]
+    out[2] += g[0, 3] * out[4] - g[1, 3] * out[3]
+
+
+@numba.njit(cache=True, inline="always")
+def Ad_inv_twist_into(g, x, out):
+    """out = Ad(g)^-1 @ x for a twist x (6,): (R^T (v - p x w), R^T w)."""
+    v0 = x[0] - (g[1, 3] * x[5] - g[2, 3] * x[4])
+    v1 = x[1] - (g[2, 3] * x[3] - g[0, 3] * x[5])
+    v2 = x[2] - (g[0, 3] * x[4] - g[1, 3] * x[3])
+    for r in range(3):
+        out[r] = g[0, r] * v0 + g[1, r] * v1 + g[2, r] * v2
+        out[3 + r] = g[0, r] * x[3] + g[1, r] * x[4] + g[2, r] * x[5]
+
+
+@numba.njit(cache=True, inline="always")
+def Ad_transpose_wrench_into(g, f, out):
+    """out = Ad(g)^T @ f: a wrench (6,) about the reference origin, into the frame of g."""
+    m0 = f[3] - (g[1, 3] * f[2] - g[2, 3] * f[1])
+    m1 = f[4] - (g[2, 3] * f[0] - g[0, 3] * f[2])
+    m2 = f[5] - (g[0, 3] * f[1] - g[1, 3] * f[0])
+    for r in range(3):
+        out[r] = g[0, r] * f[0] + g[1, r] * f[1] + g[2, r] * f[2]
+        out[3 + r] = g[0, r] * m0 + g[1, r] * m1 + g[2, r] * m2
+
+
+@numba.njit(cache=True, inline="always")
+def Ad_inv_transpose_wrench_into(g, f, out):
+    """out = Ad(g)^-T @ f: a wrench (6,) in the frame of g, into the reference frame."""
+    for r in range(3):
+        out[r] = g[r, 0] * f[0] + g[r, 1] * f[1] + g[r, 2] * f[2]
+        out[3 + r] = g[r, 0] * f[3] + g[r, 1] * f[4] + g[r, 2] * f[5]
+    out[3] += g[1, 3] * out[2] - g[2, 3] * out[1]
+    out[4] += g[2, 3] * out[0] - g[0, 3] * out[2]
+    out[5] += g[0, 3] * out[1] - g[1, 3] * out[0]
+
+
+@numba.njit(cache=True, inline="always")
+def ad_twist_into(x, y, out):
+    """out = ad(x) @ y for twists (6,): (w_x x v_y + v_x x w_y, w_x x w_y)."""
+    out[0] = x[4] * y[2] - x[5] * y[1] + x[1] * y[5] - x[2] * y[4]
+    out[1] = x[5] * y[0] - x[3] * y[2] + x[2] * y[3] - x[0] * y[5]
+    out[2] = x[3] * y[1] - x[4] * y[0] + x[0] * y[4] - x[1] * y[3]
+    out[3] = x[4] * y[5] - x[5] * y[4]
+    out[4] = x[5] * y[3] - x[3] * y[5]
+    out[5] = x[3] * y[4] - x[4] * y[3]
+
+
+@numba.njit(cache=True, inline="always")
+def coad_wrench_into(x, f, out):
+    """out = ad(x)^T @ f for a twist x and a wrench f (6,): (-w x f, -v x f - w x m)."""
+    out[0] = -(x[4] * f[2] - x[5] * f[1])
+    out[1] = -(x[5] * f[0] - x[3] * f[2])
+    out[2] = -(x[3] * f[1] - x[4] * f[0])
+    out[3] = -(x[1] * f[2] - x[2] * f[1]) - (x[4] * f[5] - x[5] * f[4])
+    out[4] = -(x[2] * f[0] - x[0] * f[2]) - (x[5] * f[3] - x[3] * f[5])
+    out[5] = -(x[0] * f[1] - x[1] * f[0]) - (x[3] * f[4] - x[4] * f[3])
+
+
+@numba.njit(cache=True, inline="always")
+def rigid_inertia_in_frame_into(g, mass, com, rotational_inertia, out):
+    """out (6, 6) = Ad(g)^-T M Ad(g)^-1: the inertia of a rigid body posed at g, about the
+    reference origin. M is built from mass (kg), com (3,) m and J_c (3, 3) kg m^2 about the
+    centre of mass, both in the body frame."""
+    c = (g[0, 0] * com[0] + g[0, 1] * com[1] + g[0, 2] * com[2] + g[0, 3],
+         g[1, 0] * com[0] + g[1, 1] * com[1] + g[1, 2] * com[2] + g[1, 3],
+         g[2, 0] * com[0] + g[2, 1] * com[1] + g[2, 2] * com[2] + g[2, 3])
+    cc = c[0] * c[0] + c[1] * c[1] + c[2] * c[2]
+    for a in range(3):
+        for b in range(3):
+            # (R J R^T)_ab + m (|c|^2 delta_ab - c_a c_b)
+            s = 0.0
+            for k in range(3):
+                s += g[a, k] * (rotational_inertia[k, 0] * g[b, 0]
+                                + rotational_inertia[k, 1] * g[b, 1]
+                                + rotational_inertia[k, 2] * g[b, 2])
+            out[3 + a, 3 + b] = s - mass * c[a] * c[b]
+            out[a, b] = 0.0
+        out[3 + a, 3 + a] += mass * cc
+        out[a, a] = mass
+    m0, m1, m2 = mass * c[0], mass * c[1], mass * c[2]
+    # upper-right block -m c^, lower-left block m c^
+    out[0, 3], out[0, 4], out[0, 5] = 0.0, m2, -m1
+    out[1, 3], out[1, 4], out[1, 5] = -m2, 0.0, m0
+    out[2, 3], out[2, 4], out[2, 5] = m1, -m0, 0.0
+    for a in range(3):
+        for b in range(3):
+            out[3 + b, a] = out[a, 3 + b]
+
+
+@numba.njit(cache=True)
+def inertia_in_frame_into(g, inertia, out):
+    """out (6, 6) = Ad(g)^-T @ inertia @ Ad(g)^-1 for a general inertia given in the frame of g."""
+    unit = np.zeros(6)
+    column = np.empty(6)
+    momentum = np.empty(6)
+    moved = np.empty(6)
+    for k in range(6):
+        unit[k] = 1.0
+        Ad_inv_twist_into(g, unit, column)
+        unit[k] = 0.0
+        matvec6_into(inertia, column, momentum)
+        Ad_inv_transpose_wrench_into(g, momentum, moved)
+        out[:, k] = moved

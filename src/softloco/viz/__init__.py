@@ -1,0 +1,1 @@
+"""Plots and animations (Matplotlib). Never imported by the numerical core."""

@@ -1,0 +1,24 @@
+"""Plots of conserved quantities over a run."""
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def plot_invariants(times, momentum, energy, path):
+    """Plot the drift of spatial momentum (n, 6) and energy (n,) against time (n,) s to ``path``."""
+    fig, (ax_h, ax_e) = plt.subplots(2, 1, sharex=True, figsize=(7, 5), constrained_layout=True)
+    labels = ["p_x", "p_y", "p_z", "L_x", "L_y", "L_z"]
+    for k in range(6):
+        ax_h.plot(times, momentum[:, k] - momentum[0, k], label=labels[k])
+    ax_h.set_ylabel("h(t) - h(0)  [SI]")
+    ax_h.legend(ncol=6, fontsize=8)
+    ax_h.set_title("Spatial momentum drift (world frame)")
+    ax_e.plot(times, (energy - energy[0]) / energy[0])
+    ax_e.set_ylabel("(E(t) - E(0)) / E(0)")
+    ax_e.set_xlabel("time [s]")
+    ax_e.set_title("Kinetic energy drift")
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path
