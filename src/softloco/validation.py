@@ -23,7 +23,9 @@ def as_float_array(value, shape, field, error=StateError, copy=True):
         try:
             array = np.array(value, dtype=float)
         except (TypeError, ValueError):
-            raise field_error(error, field, value, f"must be an array of numbers of shape {shape}")
+            raise field_error(
+                error, field, value, f"must be an array of numbers of shape {shape}"
+            ) from None
         if array.shape != shape:
             raise field_error(error, field, value, f"must have shape {shape}, got {array.shape}")
     # the sum is finite whenever every entry is (barring overflow, which the full test clears)

@@ -149,3 +149,58 @@ def test_added_inertia_equals_moving_the_load_to_the_left():
     check = softloco.forward_dynamics(model, state, joint_torque=tau, external_wrench=load)
     assert _relative(check.joint_acceleration, result.joint_acceleration) < 1e-9
     assert _relative(check.base_acceleration, result.base_acceleration) < 1e-9
+
+
+@pytest.mark.parametrize("seed", SEEDS[:6])
+def test_passive_spring_damper_is_a_state_dependent_torque(seed):
+    """A joint's passive spring-damper acts exactly as the torque -K q - C dq would."""
+    rng = np.random.default_rng(500 + seed)
+    plain = random_tree(rng, 10, kinds=("revolute", "prismatic", "exponential"))
+    b = softloco.ModelBuilder(gravity=plain.gravity)
+    stiffness, damping = {}, {}
+    for j, body in enumerate(plain.descriptions):
+        if j == 0:
+            b.add_base(body.name, body.inertia)
+            continue
+        d = body.joint.dof
+        a, c = rng.normal(size=(d, d)), rng.normal(size=(d, d))
+        stiffness[j], damping[j] = a @ a.T, c @ c.T
+        joint = softloco.Joint(body.joint.kind, body.joint.basis, body.joint.offset,
+                               stiffness=stiffness[j], damping=damping[j])
+        b.add_body(body.name, body.parent, joint, body.inertia, body.placement)
+    sprung = b.build()
+    state = random_state(rng, plain)
+    tau = rng.normal(size=plain.nv)
+    passive = np.zeros(plain.nv)
+    for j in range(1, plain.nb):
+        sl = slice(plain.v_start[j], plain.v_start[j] + plain.joint_dof[j])
+        passive[sl] = -stiffness[j] @ state.q[sl] - damping[j] @ state.dq[sl]
+    with_spring = softloco.forward_dynamics(sprung, state, joint_torque=tau)
+    as_torque = softloco.forward_dynamics(plain, state, joint_torque=tau + passive)
+    assert _relative(with_spring.joint_acceleration, as_torque.joint_acceleration) < 1e-12
+    # imposed motion: the actuator supplies what the spring-damper does not
+    inverse = softloco.inverse_dynamics(sprung, state,
+                                        joint_acceleration=with_spring.joint_acceleration)
+    assert _relative(inverse.joint_torque, tau) < 1e-10
+
+
+@pytest.mark.parametrize("seed", SEEDS[:6])
+def test_imposed_base_acceleration_is_consistent_with_free_floating(seed):
+    """Imposing the base acceleration the free-floating run produced needs no driving wrench,
+    and imposing another one needs the wrench that, applied to the free base, produces it."""
+    rng = np.random.default_rng(600 + seed)
+    model = random_tree(rng, int(rng.integers(1, 15)))
+    state = random_state(rng, model)
+    tau = rng.normal(size=model.nv)
+    free = softloco.forward_dynamics(model, state, joint_torque=tau)
+    clamped = softloco.forward_dynamics(model, state, joint_torque=tau,
+                                        base_acceleration=free.base_acceleration)
+    assert np.abs(clamped.body_wrench[0]).max() < 1e-9 * np.abs(free.body_wrench).max()
+    assert _relative(clamped.joint_acceleration, free.joint_acceleration) < 1e-10
+    imposed = rng.normal(size=6)
+    driven = softloco.forward_dynamics(model, state, joint_torque=tau, base_acceleration=imposed)
+    wrench = np.zeros((model.nb, 6))
+    wrench[0] = driven.body_wrench[0]
+    pushed = softloco.forward_dynamics(model, state, joint_torque=tau, external_wrench=wrench)
+    assert _relative(pushed.base_acceleration, imposed) < 1e-10
+    assert _relative(pushed.joint_acceleration, driven.joint_acceleration) < 1e-10

@@ -98,9 +98,11 @@ def joint_motion_into(kind, placement, basis, q, g_rel, S_local, nu_local):
     for r in range(6):
         nu_local[r] = 0.0
     if kind == JOINT_REVOLUTE:
-        # placement @ exp(theta a^), exp(theta a^) = cos I + sin a^ + (1 - cos) a a^T, |a| = 1
-        a0, a1, a2 = basis[3, 0], basis[4, 0], basis[5, 0]
-        cos, sin = math.cos(q[0]), math.sin(q[0])
+        # placement @ exp(q b^), b = (0, w): rotation by theta = |w| q about a = w / |w|,
+        # exp(theta a^) = cos I + sin a^ + (1 - cos) a a^T
+        norm = math.sqrt(basis[3, 0] ** 2 + basis[4, 0] ** 2 + basis[5, 0] ** 2)
+        a0, a1, a2 = basis[3, 0] / norm, basis[4, 0] / norm, basis[5, 0] / norm
+        cos, sin = math.cos(norm * q[0]), math.sin(norm * q[0])
         vers = 1.0 - cos
         r00, r01, r02 = cos + vers * a0 * a0, vers * a0 * a1 - sin * a2, vers * a0 * a2 + sin * a1
         r10, r11, r12 = vers * a1 * a0 + sin * a2, cos + vers * a1 * a1, vers * a1 * a2 - sin * a0
@@ -217,14 +219,17 @@ def _spd_inverse(D, d, out, work):
 @numba.njit(cache=True)
 def mixed_dynamics_kernel(
     parent, joint_kind, joint_placement, joint_basis, joint_offset, joint_dof, v_start,
-    body_mass, body_com, body_rotational_inertia, gravity,
+    joint_stiffness, joint_damping, body_mass, body_com, body_rotational_inertia, gravity,
     base_pose, base_twist, q, dq, imposed, ddq_imposed, tau_imposed,
-    external_wrench, added_inertia,
+    base_imposed, base_acceleration_imposed, external_wrench, added_inertia,
 ):
     """Mixed forward/inverse dynamics of a free-floating tree (Appendix 3, rigid bodies).
 
-    Model arrays are those of :class:`softloco.model.Model` (``body_com`` (nb, 3) m and
-    ``body_rotational_inertia`` (nb, 3, 3) kg m^2 about the centre of mass, body frame).
+    Model arrays are those of :class:`softloco.model.Model` (``model.kernel_arrays``). Joints
+    may carry a passive spring-damper: ``joint_stiffness`` and ``joint_damping`` (nv, 6) hold,
+    row ``v_start[j] + a``, row a of the joint's (d, d) matrices K_j and C_j; the passive
+    generalised force ``-K_j q_j - C_j dq_j`` (strain joints: the beam's rheology, eq. 39) acts
+    in addition to the actuation torques, which are what ``tau_imposed`` and ``tau`` hold.
 
     Parameters
     ----------
@@ -233,7 +238,10 @@ def mixed_dynamics_kernel(
     q, dq : (nv,)              joint coordinates and velocities.
     imposed : (nv,) bool       bo(j): True where the acceleration is imposed.
     ddq_imposed : (nv,)        imposed accelerations (read where ``imposed``).
-    tau_imposed : (nv,)        imposed torques (read where not ``imposed``).
+    tau_imposed : (nv,)        imposed actuation torques (read where not ``imposed``).
+    base_imposed : bool        True: the reference body's acceleration is imposed (a moving
+                               clamp); False: it is computed (free-floating, eq. 22).
+    base_acceleration_imposed : (6,) d eta_0/dt, body frame (read if ``base_imposed``).
     external_wrench : (nb, 6)  external wrench on each body, body frame, about the body origin;
                                an empty (0, 6) array for none.
     added_inertia : (nb, 6, 6) acceleration-dependent load ``-A_j eta_dot_j``, body frame; an
@@ -243,8 +251,9 @@ def mixed_dynamics_kernel(
     -------
     base_acceleration : (6,)   d eta_0/dt, body frame.
     ddq : (nv,)                joint accelerations.
-    tau : (nv,)                joint torques (generalised forces).
-    body_wrench : (nb, 6)      wrench from the parent onto body j through joint j, body frame.
+    tau : (nv,)                actuation torques (imposed ones, and those computed, eq. 70).
+    body_wrench : (nb, 6)      wrench from the parent onto body j through joint j, body frame;
+                               row 0: the wrench that drives an imposed base (zero if free).
     body_acceleration : (nb, 6) d eta_j/dt, body frame.
     poses : (nb, 4, 4)         g_j.
     """
@@ -305,6 +314,9 @@ def mixed_dynamics_kernel(
             matvec6_into(IA[j], S[s + k], U[s + k])
         for a in range(d):
             u[s + a] = tau_imposed[s + a]
+            for b in range(d):   # passive spring-damper
+                u[s + a] -= (joint_stiffness[s + a, b] * q[s + b]
+                             + joint_damping[s + a, b] * dq[s + b])
             for r in range(6):
                 u[s + a] -= S[s + a, r] * pA[j, r]
             for b in range(d):
@@ -338,17 +350,25 @@ def mixed_dynamics_kernel(
                     update += W[r, a] * U[s + a, col]
                 IA[i, r, col] += IA[j, r, col] - update                     # eq. 62
 
-    # Locomotion model (eq. 22): M_0^+ A_0 = F_0^+ = -pA_0.
+    # Locomotion model (eq. 22): M_0^+ A_0 = F_0^+ = -pA_0, unless the base motion is imposed.
     A = np.empty((nb, 6))
-    base_inverse = np.empty((6, 6))
-    _spd_inverse(IA[0], 6, base_inverse, W)
-    matvec6_into(base_inverse, pA[0], A[0])
-    A[0] = -A[0]
+    body_wrench = np.zeros((nb, 6))
+    if base_imposed:
+        Ad_twist_into(poses[0], base_acceleration_imposed, A[0])
+        matvec6_into(IA[0], A[0], scratch)
+        for r in range(6):
+            scratch[r] += pA[0, r]
+        Ad_transpose_wrench_into(poses[0], scratch, body_wrench[0])
+    else:
+        base_inverse = np.empty((6, 6))
+        _spd_inverse(IA[0], 6, base_inverse, W)
+        matvec6_into(base_inverse, pA[0], A[0])
+        for r in range(6):
+            A[0, r] = -A[0, r]
 
     # Second forward recursion (eqs. 69-72).
     ddq = ddq_imposed.copy()
     tau = tau_imposed.copy()
-    body_wrench = np.zeros((nb, 6))
     body_acceleration = np.empty((nb, 6))
     Ad_inv_twist_into(poses[0], A[0], body_acceleration[0])
     a = np.empty(6)
@@ -378,6 +398,9 @@ def mixed_dynamics_kernel(
                 tau[s + k] = 0.0
                 for r in range(6):
                     tau[s + k] += S[s + k, r] * f[r]
+                for b in range(d):   # the actuator supplies what the spring-damper does not
+                    tau[s + k] += (joint_stiffness[s + k, b] * q[s + b]
+                                   + joint_damping[s + k, b] * dq[s + b])
         Ad_transpose_wrench_into(poses[j], f, body_wrench[j])
         Ad_inv_twist_into(poses[j], a, body_acceleration[j])
     return body_acceleration[0].copy(), ddq, tau, body_wrench, body_acceleration, poses
@@ -386,18 +409,18 @@ def mixed_dynamics_kernel(
 @numba.njit(cache=True)
 def acceleration_kernel(
     parent, joint_kind, joint_placement, joint_basis, joint_offset, joint_dof, v_start,
-    body_mass, body_com, body_rotational_inertia, gravity,
+    joint_stiffness, joint_damping, body_mass, body_com, body_rotational_inertia, gravity,
     base_pose, base_twist, q, dq, imposed, ddq_imposed, tau_imposed,
-    external_wrench, added_inertia,
+    base_imposed, base_acceleration_imposed, external_wrench, added_inertia,
 ):
     """The accelerations of :func:`mixed_dynamics_kernel` only, as one (6 + nv,) array
     ``[d eta_0/dt; ddq]``: the right-hand side an integrator needs, without boxing the other
     outputs into Python objects (about 2 us saved per call)."""
     base_acceleration, ddq, _, _, _, _ = mixed_dynamics_kernel(
         parent, joint_kind, joint_placement, joint_basis, joint_offset, joint_dof, v_start,
-        body_mass, body_com, body_rotational_inertia, gravity,
+        joint_stiffness, joint_damping, body_mass, body_com, body_rotational_inertia, gravity,
         base_pose, base_twist, q, dq, imposed, ddq_imposed, tau_imposed,
-        external_wrench, added_inertia,
+        base_imposed, base_acceleration_imposed, external_wrench, added_inertia,
     )
     out = np.empty(6 + ddq.shape[0])
     out[:6] = base_acceleration

@@ -7,8 +7,8 @@ import numba
 import numpy as np
 
 from softloco.dynamics.kernels import tree_kinematics
-from softloco.state import check_state_for
 from softloco.spatial.action import Ad_inv_twist_into, rigid_inertia_in_frame_into
+from softloco.state import check_state_for
 
 
 @dataclass(frozen=True)
@@ -29,11 +29,8 @@ class Kinematics:
 
 def _kinematics_arrays(model, state):
     check_state_for(model, state)
-    return tree_kinematics(
-        model.parent, model.joint_kind, model.joint_placement, model.joint_basis,
-        model.joint_offset, model.joint_dof, model.v_start,
-        state.base_pose, state.base_twist, state.q, state.dq,
-    )
+    return tree_kinematics(*model.kernel_arrays[:7], state.base_pose, state.base_twist, state.q,
+                           state.dq)
 
 
 def forward_kinematics(model, state):

@@ -21,10 +21,12 @@ class DynamicsResult(NamedTuple):
     joint_acceleration : (nv,) array
         Joint accelerations: the imposed ones and those computed (eq. 71).
     joint_torque : (nv,) array
-        Joint torques (generalised forces): the imposed ones and those computed (eq. 70).
+        Actuation torques (generalised forces, passive spring-dampers excluded): the imposed ones
+        and those computed (eq. 70).
     body_wrench : (nb, 6) array
         Wrench ``[N; N m]`` that each body's parent exerts on it through its joint, body frame,
-        about the body origin (the reaction torques of the paper's Fig. 6b). Row 0 is zero.
+        about the body origin (the reaction torques of the paper's Fig. 6b). Row 0: the wrench
+        that drives an imposed base motion, zero for a free-floating base.
     body_acceleration : (nb, 6) array
         d eta_j/dt of every body, body frame.
     body_pose : (nb, 4, 4) array
@@ -66,7 +68,7 @@ def _imposed_mask(model, imposed):
 
 
 def mixed_dynamics(model, state, imposed=None, joint_acceleration=None, joint_torque=None,
-                   external_wrench=None, added_inertia=None):
+                   external_wrench=None, added_inertia=None, base_acceleration=None):
     """Solve the mixed dynamics: imposed joints get torques, free joints get accelerations.
 
     Parameters
@@ -79,50 +81,59 @@ def mixed_dynamics(model, state, imposed=None, joint_acceleration=None, joint_to
     joint_acceleration : (nv,) array, optional
         Imposed joint accelerations (read where ``imposed``); zero by default.
     joint_torque : (nv,) array, optional
-        Imposed joint torques (read where not ``imposed``); zero by default.
+        Imposed actuation torques (read where not ``imposed``); zero by default. Passive
+        spring-dampers of the joints (a beam's rheology) act in addition.
     external_wrench : (nb, 6) array, optional
         External wrench on each body, body frame, about the body origin, ``[N; N m]``.
         Gravity is added from ``model.gravity``; do not include it here.
     added_inertia : (nb, 6, 6) array, optional
         Acceleration-dependent load per body: the load is ``-added_inertia[j] @ eta_dot_j``
         (body frame). It enters the articulated inertias exactly (added mass).
+    base_acceleration : (6,) array, optional
+        Impose the reference body's acceleration ``d eta_0/dt`` (body frame) instead of
+        computing it: the base becomes a moving clamp, and ``body_wrench[0]`` is the wrench that
+        drives it. Free-floating (computed) by default.
 
     Returns
     -------
     DynamicsResult
-        The base (locomotion) acceleration, all joint accelerations and torques, and the
-        wrenches bodies transmit through their joints.
+        The base (locomotion) acceleration, all joint accelerations and actuation torques, and
+        the wrenches bodies transmit through their joints.
     """
     check_state_for(model, state)
     mask = _imposed_mask(model, imposed)
     ddq = _vector_or_zero(joint_acceleration, model.nv, "joint_acceleration")
     tau = _vector_or_zero(joint_torque, model.nv, "joint_torque")
+    base_imposed = base_acceleration is not None
+    base_ddq = _vector_or_zero(base_acceleration, 6, "base_acceleration")
     wrench = (_NO_WRENCH if external_wrench is None
               else as_float_array(external_wrench, (model.nb, 6), "external_wrench", copy=False))
     added = (_NO_INERTIA if added_inertia is None
              else as_float_array(added_inertia, (model.nb, 6, 6), "added_inertia", copy=False))
     return DynamicsResult(*mixed_dynamics_kernel(
-        model.parent, model.joint_kind, model.joint_placement, model.joint_basis,
-        model.joint_offset, model.joint_dof, model.v_start, model.body_mass, model.body_com,
-        model.body_rotational_inertia, model.gravity,
-        state.base_pose, state.base_twist, state.q, state.dq, mask, ddq, tau,
-        wrench, added,
+        *model.kernel_arrays, state.base_pose, state.base_twist, state.q, state.dq, mask, ddq,
+        tau, base_imposed, base_ddq, wrench, added,
     ))
 
 
-def forward_dynamics(model, state, joint_torque=None, external_wrench=None, added_inertia=None):
+def forward_dynamics(model, state, joint_torque=None, external_wrench=None, added_inertia=None,
+                     base_acceleration=None):
     """Forward dynamics: every joint torque imposed; see :func:`mixed_dynamics` for arguments."""
     return mixed_dynamics(model, state, imposed=None, joint_torque=joint_torque,
-                          external_wrench=external_wrench, added_inertia=added_inertia)
+                          external_wrench=external_wrench, added_inertia=added_inertia,
+                          base_acceleration=base_acceleration)
 
 
 def inverse_dynamics(model, state, joint_acceleration=None, external_wrench=None,
-                     added_inertia=None):
-    """Inverse dynamics of a free-floating system: every joint acceleration imposed.
+                     added_inertia=None, base_acceleration=None):
+    """Inverse dynamics: every joint acceleration imposed.
 
-    The base acceleration is still an output: it is the motion the reference body takes when the
-    joints follow ``joint_acceleration``. See :func:`mixed_dynamics` for arguments.
+    For a free-floating system the base acceleration is still an output: the motion the
+    reference body takes when the joints follow ``joint_acceleration``. With
+    ``base_acceleration`` given, this is the classical inverse dynamics of a moving-base tree.
+    See :func:`mixed_dynamics` for arguments.
     """
     return mixed_dynamics(model, state, imposed=np.ones(model.nv, dtype=np.bool_),
                           joint_acceleration=joint_acceleration,
-                          external_wrench=external_wrench, added_inertia=added_inertia)
+                          external_wrench=external_wrench, added_inertia=added_inertia,
+                          base_acceleration=base_acceleration)

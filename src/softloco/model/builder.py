@@ -47,6 +47,7 @@ class ModelBuilder:
         self._names = set()
         self._joint_names = set()
         self._frames = {}
+        self._beams = {}
 
     def add_base(self, name, inertia):
         """Add the free-floating reference body (body 0); must be called first and once."""
@@ -81,10 +82,12 @@ class ModelBuilder:
         if not self._bodies:
             raise field_error(ModelError, "parent", parent, "add the base before other bodies")
         self._check_name(name)
-        if parent not in self._names:
-            raise field_error(ModelError, "parent", parent, f"no body of that name (body {name!r})")
         if not isinstance(joint, Joint):
             raise field_error(ModelError, "joint", joint, f"must be a softloco Joint (body {name!r})")
+        if parent in self._beams:
+            parent, joint, placement = self._beam_tip(parent, joint, placement, name)
+        if parent not in self._names:
+            raise field_error(ModelError, "parent", parent, f"no body of that name (body {name!r})")
         joint_name = name if joint_name is None else joint_name
         if not isinstance(joint_name, str) or not joint_name or joint_name in self._joint_names:
             raise field_error(ModelError, "joint_name", joint_name, "must be a new non-empty string")
@@ -99,6 +102,80 @@ class ModelBuilder:
         self._joint_names.add(joint_name)
         self._bodies.append(description)
         return name
+
+    def add_beam(self, name, beam, parent=None, placement=None, discretization=None):
+        """Add a Cosserat beam, discretized as ``discretization`` (geometrically exact by default).
+
+        Parameters
+        ----------
+        name : str
+            Beam name; its segments are bodies ``name[k]``, its strain joints ``name.strain[k]``.
+        beam : softloco.bodies.Beam
+        parent : str, optional
+            Body (or beam, meaning its tip) to which the beam's root is clamped. ``None`` makes
+            the beam's first segment the free-floating reference body (the beam must then be
+            the first thing added): the root is a free end.
+        placement : (4, 4) array, optional
+            Pose of the root cross-section frame (s along the axis) in the parent frame.
+        discretization : GeometricallyExact, optional
+            Segments and Gauss points; ``GeometricallyExact()`` by default.
+
+        To hinge a beam on an actuated or passive joint, add a rigid hub body with that joint
+        and clamp the beam to the hub. Bodies attached with ``parent=name`` hang at the tip; a
+        ``FixedJoint`` with no placement there becomes the beam's tip strain joint.
+        """
+        from softloco.bodies.gea import GeometricallyExact, segment_inertia, strain_joint
+
+        discretization = discretization or GeometricallyExact()
+        if not isinstance(discretization, GeometricallyExact):
+            raise field_error(ModelError, "discretization", discretization,
+                              "must be a GeometricallyExact discretization")
+        if name in self._beams or name in self._names:
+            raise field_error(ModelError, "name", name, "is already used by a body or beam")
+        if parent is not None and parent in self._beams:
+            parent, _, tip = self._beam_tip(parent, None, placement, name)
+            placement = tip
+        n, points = discretization.segments, discretization.inertia_points
+        h = beam.length / n
+        segments, joints, abscissae, lengths = [], [], [], []
+        step = translation((h, 0.0, 0.0))
+        for k in range(n):
+            segment = f"{name}[{k}]"
+            inertia = segment_inertia(beam, k * h, h, points)
+            if k == 0 and parent is None:
+                self.add_base(segment, inertia)
+            else:
+                low = max(k * h - 0.5 * h, 0.0)
+                joint_name = f"{name}.strain[{k}]"
+                self.add_body(segment, segments[-1] if k else parent,
+                              strain_joint(beam, low, k * h + 0.5 * h, points), inertia,
+                              placement=step if k else placement, joint_name=joint_name)
+                joints.append(joint_name)
+                abscissae.append(k * h)
+                lengths.append(k * h + 0.5 * h - low)
+            segments.append(segment)
+        self._beams[name] = dict(name=name, beam=beam, discretization=discretization,
+                                 segment_bodies=tuple(segments), joint_names=joints,
+                                 joint_abscissae=abscissae, joint_lengths=lengths, h=h)
+        return name
+
+    def _beam_tip(self, beam_name, joint, placement, child):
+        """Parent body, joint and placement for something attached at a beam's tip."""
+        from softloco.bodies.gea import strain_joint
+        from softloco.model.joints import JOINT_FIXED
+
+        layout = self._beams[beam_name]
+        beam, h = layout["beam"], layout["h"]
+        tip = translation((h, 0.0, 0.0))
+        if joint is not None and joint.kind == JOINT_FIXED and placement is None:
+            joint = strain_joint(beam, beam.length - 0.5 * h, beam.length,
+                                 layout["discretization"].inertia_points)
+            layout["joint_names"].append(child)
+            layout["joint_abscissae"].append(beam.length)
+            layout["joint_lengths"].append(0.5 * h)
+        elif placement is not None:
+            tip = tip @ as_rigid_transform(placement, f"placement of {child!r}", ModelError)
+        return layout["segment_bodies"][-1], joint, tip
 
     def add_frame(self, name, body, placement=None):
         """Name a frame rigidly attached to ``body`` at ``placement`` (4x4, body frame).
@@ -133,6 +210,9 @@ class ModelBuilder:
         joint_basis = np.zeros((nb, 6, 6))
         joint_offset = np.zeros((nb, 6))
         joint_dof = np.zeros(nb, dtype=np.int64)
+        nv = sum(body.joint.dof for body in self._bodies[1:])
+        joint_stiffness = np.zeros((nv, 6))
+        joint_damping = np.zeros((nv, 6))
         body_inertia = np.zeros((nb, 6, 6))
         body_com = np.zeros((nb, 3))
         body_rotational_inertia = np.zeros((nb, 3, 3))
@@ -148,6 +228,9 @@ class ModelBuilder:
             joint_dof[j] = body.joint.dof
             joint_basis[j, :, : body.joint.dof] = body.joint.basis
             joint_offset[j] = body.joint.offset
+            start, dof = joint_dof[:j].sum(), body.joint.dof
+            joint_stiffness[start:start + dof, :dof] = body.joint.stiffness
+            joint_damping[start:start + dof, :dof] = body.joint.damping
         return Model(
             body_names=tuple(body.name for body in self._bodies),
             joint_names_all=tuple(body.joint_name for body in self._bodies),
@@ -157,13 +240,26 @@ class ModelBuilder:
             joint_basis=joint_basis,
             joint_offset=joint_offset,
             joint_dof=joint_dof,
+            joint_stiffness=joint_stiffness,
+            joint_damping=joint_damping,
             body_inertia=body_inertia,
             body_com=body_com,
             body_rotational_inertia=body_rotational_inertia,
             gravity=self.gravity.copy(),
             descriptions=tuple(self._bodies),
             frames={name: (index[body], placement) for name, (body, placement) in self._frames.items()},
+            beams=_beam_layouts(self._beams, index),
         )
+
+
+def _beam_layouts(beams, index):
+    from softloco.bodies.gea import BeamLayout
+
+    return {
+        name: BeamLayout(**{key: tuple(value) if isinstance(value, list) else value
+                            for key, value in layout.items()})
+        for name, layout in beams.items()
+    }
 
 
 def _check_inertia(inertia, name):

@@ -42,11 +42,30 @@ class Joint:
         Columns are twists ``[linear; angular]`` in the child frame (per unit coordinate).
     offset : (6,) array
         Twist of the joint at ``q = 0`` (non-zero for pre-strained beam segments).
+    stiffness, damping : (dof, dof) arrays
+        Passive spring-damper in parallel with the actuator: generalised force
+        ``-stiffness @ q - damping @ dq`` (N m/rad and N m s/rad for a revolute joint).
     """
+
+    def __post_init__(self):
+        dof = self.basis.shape[1]
+        for name in ("stiffness", "damping"):
+            value = getattr(self, name)
+            matrix = np.zeros((dof, dof)) if np.size(value) == 0 else np.array(value, dtype=float)
+            if matrix.ndim == 0:
+                matrix = matrix * np.eye(dof)
+            matrix = as_float_array(matrix, (dof, dof), name, ModelError)
+            if dof and np.linalg.eigvalsh(0.5 * (matrix + matrix.T)).min() < -1e-12 * max(
+                    1.0, np.abs(matrix).max()):
+                raise field_error(ModelError, name, matrix.tolist(),
+                                  "must be positive semi-definite")
+            object.__setattr__(self, name, matrix)
 
     kind: int
     basis: np.ndarray = field(default_factory=lambda: np.zeros((6, 0)))
     offset: np.ndarray = field(default_factory=lambda: np.zeros(6))
+    stiffness: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
+    damping: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
 
     @property
     def dof(self):
@@ -67,24 +86,31 @@ def FixedJoint():
     return Joint(JOINT_FIXED)
 
 
-def RevoluteJoint(axis=(0.0, 0.0, 1.0)):
-    """Rotation about ``axis`` (3,) through the joint origin, in the joint frame; q in rad."""
+def RevoluteJoint(axis=(0.0, 0.0, 1.0), stiffness=0.0, damping=0.0):
+    """Rotation about ``axis`` (3,) through the joint origin, in the joint frame; q in rad.
+
+    ``stiffness`` (N m/rad) and ``damping`` (N m s/rad) add a passive torsion spring-damper.
+    """
     basis = np.zeros((6, 1))
     basis[3:, 0] = _unit_axis(axis, "axis")
-    return Joint(JOINT_REVOLUTE, basis)
+    return Joint(JOINT_REVOLUTE, basis, stiffness=stiffness, damping=damping)
 
 
-def PrismaticJoint(axis=(1.0, 0.0, 0.0)):
-    """Translation along ``axis`` (3,), in the joint frame; q in m."""
+def PrismaticJoint(axis=(1.0, 0.0, 0.0), stiffness=0.0, damping=0.0):
+    """Translation along ``axis`` (3,), in the joint frame; q in m.
+
+    ``stiffness`` (N/m) and ``damping`` (N s/m) add a passive spring-damper.
+    """
     basis = np.zeros((6, 1))
     basis[:3, 0] = _unit_axis(axis, "axis")
-    return Joint(JOINT_PRISMATIC, basis)
+    return Joint(JOINT_PRISMATIC, basis, stiffness=stiffness, damping=damping)
 
 
-def ExponentialJoint(basis, offset=None):
+def ExponentialJoint(basis, offset=None, stiffness=0.0, damping=0.0):
     """General joint ``g(q) = exp((offset + basis q)^)`` with ``basis`` (6, dof), ``offset`` (6,).
 
-    ``dof`` must be 1 to 6 and the columns of ``basis`` linearly independent.
+    ``dof`` must be 1 to 6 and the columns of ``basis`` linearly independent. ``stiffness`` and
+    ``damping`` (scalars or (dof, dof) matrices) add the passive force ``-K q - C dq``.
     """
     basis = np.array(basis, dtype=float)
     if basis.ndim == 1:
@@ -95,4 +121,12 @@ def ExponentialJoint(basis, offset=None):
     if np.linalg.matrix_rank(basis) < basis.shape[1]:
         raise field_error(ModelError, "basis", basis.tolist(), "columns must be linearly independent")
     offset = np.zeros(6) if offset is None else as_float_array(offset, (6,), "offset", ModelError)
-    return Joint(JOINT_EXPONENTIAL, basis, offset)
+    kind = JOINT_EXPONENTIAL
+    if basis.shape[1] == 1 and not offset.any():
+        # exp(q b^) with b a pure rotation (translation) is a revolute (prismatic) joint whose
+        # coordinate is scaled by |b|: the compiled algorithm has faster paths for those
+        if not basis[:3].any():
+            kind = JOINT_REVOLUTE
+        elif not basis[3:].any():
+            kind = JOINT_PRISMATIC
+    return Joint(kind, basis, offset, stiffness=stiffness, damping=damping)

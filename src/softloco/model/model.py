@@ -35,6 +35,9 @@ class Model:
         Degrees of freedom per joint (0 for fixed joints and for the base).
     v_start : (nb,) int64
         Index in q of each joint's first coordinate.
+    joint_stiffness, joint_damping : (nv, 6) float64
+        Passive spring-damper of each joint: row ``v_start[j] + a`` holds row a of the joint's
+        (d, d) stiffness and damping matrices (first d columns).
     body_inertia : (nb, 6, 6) float64
         Spatial inertia of each body about its frame origin, body frame, ``[linear; angular]``.
     body_mass : (nb,) float64
@@ -47,11 +50,15 @@ class Model:
         World-frame gravitational acceleration, m/s^2.
     frames : dict
         Named frames ``{name: (body index, (4, 4) placement in the body frame)}``.
+    beams : dict
+        ``{name: BeamLayout}`` of the discretized Cosserat beams (see :mod:`softloco.bodies`).
     """
 
     def __init__(self, *, body_names, joint_names_all, parent, joint_kind, joint_placement,
-                 joint_basis, joint_offset, joint_dof, body_inertia, body_com,
-                 body_rotational_inertia, gravity, descriptions=(), frames=None):
+                 joint_basis, joint_offset, joint_dof, joint_stiffness, joint_damping,
+                 body_inertia, body_com,
+                 body_rotational_inertia, gravity, descriptions=(), frames=None,
+                 beams=None):
         self.body_names = tuple(body_names)
         self.nb = len(self.body_names)
         self.nv = int(joint_dof.sum())
@@ -62,6 +69,8 @@ class Model:
         self.joint_basis = joint_basis
         self.joint_offset = joint_offset
         self.joint_dof = joint_dof
+        self.joint_stiffness = joint_stiffness
+        self.joint_damping = joint_damping
         self.v_start = np.concatenate(([0], np.cumsum(joint_dof)[:-1])).astype(np.int64)
         self.body_inertia = body_inertia
         self.body_mass = body_inertia[:, 0, 0].copy()
@@ -70,14 +79,15 @@ class Model:
         self.gravity = gravity
         self.descriptions = descriptions
         self.frames = dict(frames or {})
+        self.beams = dict(beams or {})
         self._joint_names_all = tuple(joint_names_all)
         self.joint_names = tuple(
             name for name, dof in zip(joint_names_all, joint_dof, strict=True) if dof > 0
         )
+        #: the model arrays in the order the compiled kernels take them
+        self.kernel_arrays = self._kernel_arrays()
         self.multi_dof_bodies = tuple(int(j) for j in np.flatnonzero(joint_dof > 1))
-        for array in (parent, joint_kind, joint_placement, joint_basis, joint_offset, joint_dof,
-                      self.v_start, body_inertia, self.body_mass, body_com,
-                      body_rotational_inertia, gravity):
+        for array in (*self.kernel_arrays, body_inertia):
             array.setflags(write=False)
 
 
@@ -90,7 +100,14 @@ class Model:
         try:
             return self.body_names.index(name)
         except ValueError:
-            raise field_error(ModelError, "body name", name, f"not in {list(self.body_names)}")
+            raise field_error(ModelError, "body name", name,
+                              f"not in {list(self.body_names)}") from None
+
+    def _kernel_arrays(self):
+        return (self.parent, self.joint_kind, self.joint_placement, self.joint_basis,
+                self.joint_offset, self.joint_dof, self.v_start, self.joint_stiffness,
+                self.joint_damping, self.body_mass, self.body_com, self.body_rotational_inertia,
+                self.gravity)
 
     def joint_name_of_body(self, j):
         """Name of the joint that attaches body ``j`` to its parent."""
@@ -101,7 +118,8 @@ class Model:
         try:
             j = self._joint_names_all.index(name)
         except ValueError:
-            raise field_error(ModelError, "joint name", name, f"not in {list(self.joint_names)}")
+            raise field_error(ModelError, "joint name", name,
+                              f"not in {list(self.joint_names)}") from None
         start = int(self.v_start[j])
         return slice(start, start + int(self.joint_dof[j]))
 

@@ -36,7 +36,7 @@ import numpy as np
 # are ratios whose numerators cancel: e.g. a4 = (2 t - 3 sin t + t cos t) / (2 t^5) has terms of
 # size t but value t^5 / 60, so rounding gives a relative error ~ 60 eps / t^4 (~1e-14 at t = 1);
 # b4 (its y-derivative) is worse, ~ 600 eps / t^6, and c4 ~ 720 eps / t^4. Measured against a
-# 90-digit decimal reference these closed forms reach ~1e-15 relative only above t ~ 2-2.5.
+# high-precision decimal reference these closed forms reach ~1e-15 relative only above t ~ 2-2.5.
 # The series, on the other hand, are alternating with terms decreasing from the first, so
 # Horner's scheme is accurate to a few ulp; with _N_SERIES = 24 terms the truncation error at
 # t = 2.5 is < 1e-40 for the sin/cos-type series (y^24 / 49!) and ~ (2.5 / 2 pi)^48 ~ 6e-20 for

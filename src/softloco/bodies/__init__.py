@@ -1,0 +1,18 @@
+"""Soft bodies: Cosserat beams, their cross-sections and discretizations, and beam readouts."""
+
+from softloco.bodies.beam import STRAIN_NAMES, STRAIN_PRESETS, Beam
+from softloco.bodies.gea import BeamLayout, GeometricallyExact
+from softloco.bodies.readout import (
+    BeamShape,
+    beam_shape,
+    beam_strains,
+    elastic_energy,
+    internal_wrench,
+)
+from softloco.bodies.sections import CircularSection, EllipticSection
+
+__all__ = [
+    "STRAIN_NAMES", "STRAIN_PRESETS", "Beam", "BeamLayout", "BeamShape", "CircularSection",
+    "EllipticSection", "GeometricallyExact", "beam_shape", "beam_strains", "elastic_energy",
+    "internal_wrench",
+]

@@ -1,0 +1,139 @@
+"""Geometrically exact discretization of a Cosserat beam (the paper's Sections 5.3-5.4).
+
+The beam becomes a chain of N rigid segments of length h = l / N. Segment k occupies
+``[X_k, X_k + h]``, ``X_k = k h``; its frame is the cross-section frame at its start. Segment k
+is joined to its predecessor by a *strain joint* at the node ``X_k`` whose coordinates are the
+free strain components and whose relative transformation is the exact SE(3) exponential
+``exp(L_k (xi - xi0))`` of the strain over the length ``L_k`` the node stands for, after the
+rigid translation by h (the straight rest part): the discrete beam is a polygon whose joints
+bend, twist, stretch and shear it, with no small-angle approximation.
+
+Second-order placement (REFERENCE.md section 4): node k stands for the strain of
+``[X_k - h/2, X_k + h/2]`` (``L_k = h``) except the root node at a clamp, which stands for
+``[0, h/2]`` (``L_0 = h/2``, i.e. twice the stiffness). A free end (no joint) carries no strain
+over its last half segment, which is exact where the internal wrench vanishes there. A rigid
+body welded to the tip gets a tip strain joint at ``X = l`` standing for ``[l - h/2, l]``.
+
+Joint coordinates are strain deviations ``q = (xi - xi_rest)`` averaged over the node's
+interval (1/m for curvatures, dimensionless for stretch and shear); the rheology gives the
+joint its passive stiffness ``E^T (int K dX) E`` and damping ``E^T (int C dX) E``, with E the
+columns of the free components.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from softloco.bodies.beam import STRAIGHT
+from softloco.errors import ModelError, field_error
+from softloco.model.inertia import RigidInertia
+from softloco.model.joints import ExponentialJoint
+
+
+@dataclass(frozen=True)
+class GeometricallyExact:
+    """Discretization choice: ``segments`` rigid segments, ``gauss_points`` material points per
+    segment for distributed loads (the paper uses 6), ``inertia_points`` Gauss points per
+    segment to integrate the segment inertias."""
+
+    segments: int = 20
+    gauss_points: int = 6
+    inertia_points: int = 8
+
+    def __post_init__(self):
+        for name in ("segments", "gauss_points", "inertia_points"):
+            value = getattr(self, name)
+            if not isinstance(value, int | np.integer) or value < 1:
+                raise field_error(ModelError, name, value, "must be an integer >= 1")
+
+
+def gauss_legendre(a, b, n):
+    """Abscissae and weights (n,) of the n-point Gauss-Legendre rule on [a, b]."""
+    x, w = np.polynomial.legendre.leggauss(n)
+    return 0.5 * (b - a) * x + 0.5 * (a + b), 0.5 * (b - a) * w
+
+
+def segment_inertia(beam, start, h, points):
+    """Inertia of the rigid segment ``[start, start + h]`` in its frame at ``start``.
+
+    Mass ``int rho A``, centre of mass on the axis, rotational inertia about the centre of mass
+    ``int rho (diag(I_n + I_a, I_n, I_a) + A (X - c)^2 diag(0, 1, 1)) dX``.
+    """
+    X, w = gauss_legendre(start, start + h, points)
+    p = beam.section.properties(X)
+    rho = beam.density
+    mass = np.sum(w * rho * p.area)
+    c = np.sum(w * rho * p.area * (X - start)) / mass
+    arm = (X - start - c) ** 2
+    J = np.diag([
+        np.sum(w * rho * p.polar),
+        np.sum(w * rho * (p.I_n + p.area * arm)),
+        np.sum(w * rho * (p.I_a + p.area * arm)),
+    ])
+    return RigidInertia(mass, (c, 0.0, 0.0), J)
+
+
+def strain_joint(beam, low, high, points):
+    """The exponential joint standing for the strain of ``[low, high]``.
+
+    Basis ``L E`` (L = high - low), offset ``int (xi_rest - xi0) dX``, stiffness
+    ``E^T diag(int K dX) E`` and damping ``E^T diag(int C dX) E``.
+    """
+    X, w = gauss_legendre(low, high, points)
+    free = beam.free_strains
+    E = np.eye(6)[:, free]
+    stiffness = w @ beam.section_stiffness(X)
+    damping = w @ beam.section_damping(X)
+    offset = w @ (beam.rest_strain_at(X) - STRAIGHT)
+    return ExponentialJoint(
+        (high - low) * E, offset,
+        stiffness=np.diag(stiffness[free]), damping=np.diag(damping[free]),
+    )
+
+
+@dataclass(frozen=True)
+class BeamLayout:
+    """Where a discretized beam sits in the model.
+
+    Attributes
+    ----------
+    name : str
+    beam : Beam
+    discretization : GeometricallyExact
+    segment_bodies : tuple of str
+        Body names of the segments, root first.
+    joint_names : tuple of str
+        Names of the strain joints (root first; the tip joint, if any, is added last).
+    joint_abscissae : tuple of float
+        Node X of each strain joint, m.
+    joint_lengths : tuple of float
+        L_k of each strain joint, m.
+    h : float
+        Segment length, m.
+    """
+
+    name: str
+    beam: object
+    discretization: GeometricallyExact
+    segment_bodies: tuple
+    joint_names: tuple
+    joint_abscissae: tuple
+    joint_lengths: tuple
+    h: float
+
+    def segment_of(self, X):
+        """Index of the segment holding abscissa X and the offset X - X_k along its axis."""
+        X = np.asarray(X, dtype=float)
+        k = np.clip((X / self.h).astype(int), 0, len(self.segment_bodies) - 1)
+        return k, X - k * self.h
+
+    def material_points(self):
+        """Gauss points per segment: (segment index (n,), abscissa X (n,), weight (n,) m)."""
+        n = self.discretization.gauss_points
+        segments, abscissae, weights = [], [], []
+        for k in range(len(self.segment_bodies)):
+            X, w = gauss_legendre(k * self.h, (k + 1) * self.h, n)
+            segments.append(np.full(n, k))
+            abscissae.append(X)
+            weights.append(w)
+        return np.concatenate(segments), np.concatenate(abscissae), np.concatenate(weights)
