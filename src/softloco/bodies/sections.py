@@ -16,10 +16,12 @@ def profile(value, field):
     """A function ``X (array, m) -> size (array, m)`` from a number, a callable or a table."""
     if callable(value):
         return value
-    if np.ndim(value) == 0:
+    if isinstance(value, int | float | np.number) and not isinstance(value, bool):
         number = float(value)
         return lambda X: np.full(np.shape(X), number)
     try:
+        if isinstance(value, str):
+            raise TypeError
         samples, sizes = (np.asarray(part, dtype=float) for part in value)
     except (TypeError, ValueError):
         raise field_error(ModelError, field, value,

@@ -39,7 +39,8 @@ from softloco.spatial.action import (
     matvec6_into,
     rigid_inertia_in_frame_into,
 )
-from softloco.spatial.lie import exp_se3, tangent_se3, tangent_se3_dot
+from softloco.dynamics.modal import modal_terms, modal_tip_motions
+from softloco.spatial.lie import Ad_inv, exp_se3, tangent_se3, tangent_se3_dot
 
 
 @numba.njit(cache=True, inline="always")
@@ -128,22 +129,40 @@ def joint_motion_into(kind, placement, basis, q, g_rel, S_local, nu_local):
 
 @numba.njit(cache=True)
 def tree_kinematics(parent, joint_kind, joint_placement, joint_basis, joint_offset, joint_dof,
-                    v_start, base_pose, base_twist, q, dq):
+                    v_start, modal, base_pose, base_twist, q, dq):
     """First forward recursion (eqs. 51, 52, 55): poses, twists and joint terms of every body.
+
+    A child of a modal body is attached to its parent's tip section (eqs. 18-20): the parent's
+    *distal* frame, which moves with the parent's modal coordinates. ``modal`` is None for a
+    model without modal bodies (Numba then compiles the modal branches away) or the tuple of
+    modal arrays of :attr:`softloco.model.Model.modal_arrays`.
 
     Returns
     -------
-    poses : (nb, 4, 4)  g_j, body to world.
+    poses : (nb, 4, 4)  g_j, body (floating) frame to world.
     V : (nb, 6)         spatial twists, world frame at the world origin (``Ad(g_j) eta_j``).
     S : (nv, 6)         world-frame motion subspaces, one row per joint velocity: row
                         ``v_start[j] + k`` is the k-th column of S_j.
     c : (nb, 6)         velocity-product accelerations nu_j, world frame.
+    distal : (nb, 4, 4) pose of the tip section of modal bodies, where their children attach
+                        (rows of rigid bodies unset: their children attach to ``poses``).
+    V_distal : (nb, 6)  spatial twist of that frame (modal bodies only).
+    S_tip : (nb, 6, NE) world-frame tip motion per unit modal velocity (``Ad R Phi(l)``).
+    c_tip : (nb, 6)     velocity-product acceleration of the tip section, world frame.
     """
     nb = parent.shape[0]
+    NE = 0
+    if modal is not None:
+        NE = modal[1].shape[3]
     poses = np.empty((nb, 4, 4))
     V = np.empty((nb, 6))
     S = np.empty((q.shape[0], 6))
     c = np.zeros((nb, 6))
+    nm = nb if modal is not None else 0      # rows of the tip arrays (none without modes)
+    distal = np.empty((nm, 4, 4))
+    V_distal = np.empty((nm, 6))
+    S_tip = np.zeros((nm, 6, NE))
+    c_tip = np.zeros((nm, 6))
     g_rel = np.empty((4, 4))
     S_local = np.empty((6, 6))
     nu_local = np.empty(6)
@@ -152,35 +171,62 @@ def tree_kinematics(parent, joint_kind, joint_placement, joint_basis, joint_offs
     exp_g, exp_S, exp_nu = exponential_joint_motions(
         joint_kind, joint_placement, joint_basis, joint_offset, joint_dof, v_start, q, dq
     )
-    poses[0] = base_pose
-    Ad_twist_into(base_pose, base_twist, V[0])
-    for j in range(1, nb):
-        i = parent[j]
-        d, s = joint_dof[j], v_start[j]
-        if joint_kind[j] == JOINT_EXPONENTIAL:
-            _copy_pose(exp_g[j], g_rel)
-            for r in range(6):
-                nu_local[r] = exp_nu[j, r]
-                for k in range(d):
-                    S_local[r, k] = exp_S[j, r, k]
+    if modal is not None:
+        tip_h, tip_J, tip_J_dot_dr = modal_tip_motions(modal[0], modal[1], modal[2], q, dq)
+    for j in range(nb):
+        if j == 0:
+            poses[0] = base_pose
+            Ad_twist_into(base_pose, base_twist, V[0])
         else:
-            joint_motion_into(joint_kind[j], joint_placement[j], joint_basis[j], q[s:s + d],
-                              g_rel, S_local, nu_local)
-        compose_into(poses[i], g_rel, poses[j])                              # eq. 51
+            i = parent[j]
+            d, s = joint_dof[j], v_start[j]
+            if joint_kind[j] == JOINT_EXPONENTIAL:
+                _copy_pose(exp_g[j], g_rel)
+                for r in range(6):
+                    nu_local[r] = exp_nu[j, r]
+                    for k in range(d):
+                        S_local[r, k] = exp_S[j, r, k]
+            else:
+                joint_motion_into(joint_kind[j], joint_placement[j], joint_basis[j],
+                                  q[s:s + d], g_rel, S_local, nu_local)
+            parent_pose, parent_twist = poses[i], V[i]
+            if modal is not None:
+                if modal[0][i, 0] > 0:   # a modal parent: attach at its tip section
+                    parent_pose, parent_twist = distal[i], V_distal[i]
+            compose_into(parent_pose, g_rel, poses[j])                        # eq. 51
+            for r in range(6):
+                relative_twist[r] = 0.0
+            for k in range(d):
+                Ad_twist_into(poses[j], S_local[:, k], S[s + k])
+                for r in range(6):
+                    relative_twist[r] += S[s + k, r] * dq[s + k]
+            for r in range(6):
+                V[j, r] = parent_twist[r] + relative_twist[r]                # eq. 52
+            ad_twist_into(V[j], relative_twist, c[j])                        # eq. 55
+            if d > 0 and joint_kind[j] == JOINT_EXPONENTIAL:
+                Ad_twist_into(poses[j], nu_local, scratch)
+                for r in range(6):
+                    c[j, r] += scratch[r]
+        if modal is None:
+            continue
+        ne, start = modal[0][j, 0], modal[0][j, 1]
+        if ne == 0:
+            continue
+        # tip section of a modal body (eqs. 18-20 with Phi_i(l_i))
+        compose_into(poses[j], tip_h[j], distal[j])
         for r in range(6):
             relative_twist[r] = 0.0
-        for k in range(d):
-            Ad_twist_into(poses[j], S_local[:, k], S[s + k])
+        for k in range(ne):
+            Ad_twist_into(distal[j], tip_J[j, :, k], S_tip[j, :, k])
             for r in range(6):
-                relative_twist[r] += S[s + k, r] * dq[s + k]
+                relative_twist[r] += S_tip[j, r, k] * dq[start + k]
         for r in range(6):
-            V[j, r] = V[i, r] + relative_twist[r]                            # eq. 52
-        ad_twist_into(V[j], relative_twist, c[j])                            # eq. 55
-        if d > 0 and joint_kind[j] == JOINT_EXPONENTIAL:
-            Ad_twist_into(poses[j], nu_local, scratch)
-            for r in range(6):
-                c[j, r] += scratch[r]
-    return poses, V, S, c
+            V_distal[j, r] = V[j, r] + relative_twist[r]
+        ad_twist_into(V_distal[j], relative_twist, c_tip[j])
+        Ad_twist_into(distal[j], tip_J_dot_dr[j], scratch)
+        for r in range(6):
+            c_tip[j, r] += scratch[r]
+    return poses, V, S, c, distal, V_distal, S_tip, c_tip
 
 
 @numba.njit(cache=True)
@@ -217,26 +263,63 @@ def _spd_inverse(D, d, out, work):
 
 
 @numba.njit(cache=True)
+def _modal_body_terms(modal, gravity, poses, V, q, dq, IA, pA):
+    """World-frame generalized terms of every modal body (eq. 17): overwrites IA[j] and pA[j]
+    with ``Ad^-T M Ad^-1`` and ``-Ad^-T F``; returns Mc (nb, NE, 6) = Mc Ad^-1, m (nb, NE, NE)
+    and e (nb, NE) = -Q, the modal rows of the body's articulated quantities."""
+    (modal_index, _, _, modal_point_scalars, modal_point_inertia, modal_point_shapes,
+     modal_stiffness, modal_damping) = modal
+    nb = modal_index.shape[0]
+    NE = modal_point_shapes.shape[3]
+    Mc_w = np.zeros((nb, NE, 6))
+    m_A = np.zeros((nb, NE, NE))
+    e_A = np.zeros((nb, NE))
+    eta = np.empty(6)
+    for j in range(nb):
+        ne, start, first, count = modal_index[j]
+        if ne == 0:
+            continue
+        Ad_inv_twist_into(poses[j], V[j], eta)
+        R = poses[j, :3, :3]
+        M, Mc, m, F, Q = modal_terms(
+            modal_point_scalars[first:first + count], modal_point_inertia[first:first + count],
+            modal_point_shapes[first:first + count], ne, modal_stiffness[j], modal_damping[j],
+            q[start:start + ne], dq[start:start + ne], eta, R.T @ gravity,
+        )
+        inertia_in_frame_into(poses[j], M, IA[j])
+        Ad_inv_transpose_wrench_into(poses[j], -F, pA[j])
+        Mc_w[j, :ne] = Mc @ Ad_inv(poses[j])
+        m_A[j, :ne, :ne] = m
+        e_A[j, :ne] = -Q
+    return Mc_w, m_A, e_A
+
+
+@numba.njit(cache=True)
 def mixed_dynamics_kernel(
     parent, joint_kind, joint_placement, joint_basis, joint_offset, joint_dof, v_start,
-    joint_stiffness, joint_damping, body_mass, body_com, body_rotational_inertia, gravity,
+    modal, joint_stiffness, joint_damping, body_mass, body_com, body_rotational_inertia, gravity,
     base_pose, base_twist, q, dq, imposed, ddq_imposed, tau_imposed,
     base_imposed, base_acceleration_imposed, external_wrench, added_inertia,
 ):
-    """Mixed forward/inverse dynamics of a free-floating tree (Appendix 3, rigid bodies).
+    """Mixed forward/inverse dynamics of a free-floating tree of rigid and modal bodies
+    (Appendix 3).
 
     Model arrays are those of :class:`softloco.model.Model` (``model.kernel_arrays``). Joints
     may carry a passive spring-damper: ``joint_stiffness`` and ``joint_damping`` (nv, 6) hold,
     row ``v_start[j] + a``, row a of the joint's (d, d) matrices K_j and C_j; the passive
     generalised force ``-K_j q_j - C_j dq_j`` (strain joints: the beam's rheology, eq. 39) acts
     in addition to the actuation torques, which are what ``tau_imposed`` and ``tau`` hold.
+    Modal bodies (``modal`` is None without any, else the tuple ``Model.modal_arrays``; body j
+    has ``modal_index[j, 0]`` modes with coordinates from ``modal_index[j, 1]`` in q) are
+    condensed in the backward recursion (eqs. 63-68) and give their modal accelerations in the
+    second forward one (eq. 73); their children hang at their tip section.
 
     Parameters
     ----------
     base_pose : (4, 4)         g_0, reference body to world.
     base_twist : (6,)          eta_0, body frame [m/s; rad/s].
-    q, dq : (nv,)              joint coordinates and velocities.
-    imposed : (nv,) bool       bo(j): True where the acceleration is imposed.
+    q, dq : (nv,)              joint (and modal) coordinates and velocities.
+    imposed : (nv,) bool       bo(j): True where the acceleration is imposed (never modal).
     ddq_imposed : (nv,)        imposed accelerations (read where ``imposed``).
     tau_imposed : (nv,)        imposed actuation torques (read where not ``imposed``).
     base_imposed : bool        True: the reference body's acceleration is imposed (a moving
@@ -250,7 +333,7 @@ def mixed_dynamics_kernel(
     Returns
     -------
     base_acceleration : (6,)   d eta_0/dt, body frame.
-    ddq : (nv,)                joint accelerations.
+    ddq : (nv,)                joint and modal accelerations.
     tau : (nv,)                actuation torques (imposed ones, and those computed, eq. 70).
     body_wrench : (nb, 6)      wrench from the parent onto body j through joint j, body frame;
                                row 0: the wrench that drives an imposed base (zero if free).
@@ -258,9 +341,9 @@ def mixed_dynamics_kernel(
     poses : (nb, 4, 4)         g_j.
     """
     nb = parent.shape[0]
-    poses, V, S, c = tree_kinematics(
+    poses, V, S, c, _, _, S_tip, c_tip = tree_kinematics(
         parent, joint_kind, joint_placement, joint_basis, joint_offset, joint_dof, v_start,
-        base_pose, base_twist, q, dq,
+        modal, base_pose, base_twist, q, dq,
     )
     IA = np.empty((nb, 6, 6))
     pA = np.empty((nb, 6))
@@ -271,19 +354,21 @@ def mixed_dynamics_kernel(
                                     body_rotational_inertia[j], IA[j])
         matvec6_into(IA[j], V[j], momentum)
         coad_wrench_into(V[j], momentum, pA[j])
-        # eq. 53, bias = -(coad(V) M V + gravity + F_ext); gravity wrench = M [g; 0]
+        # eq. 53, bias = -(coad(V) M V + gravity); gravity wrench = M [g; 0]
         for r in range(6):
             pA[j, r] = -pA[j, r] - (IA[j, r, 0] * gravity[0] + IA[j, r, 1] * gravity[1]
                                     + IA[j, r, 2] * gravity[2])
+    if modal is not None:
+        Mc, m_A, e_A = _modal_body_terms(modal, gravity, poses, V, q, dq, IA, pA)
+    for j in range(nb):
         if external_wrench.shape[0] > 0:
             Ad_inv_transpose_wrench_into(poses[j], external_wrench[j], wrench)
             for r in range(6):
                 pA[j, r] -= wrench[r]
-
     if added_inertia.shape[0] > 0:
         _add_world_inertias(poses, added_inertia, IA)
 
-    # Backward recursion (eqs. 56-66).
+    # Backward recursion (eqs. 56-68).
     # per joint velocity v = v_start[j] + a: U[v] = column a of M^+ S_j, u[v], D_inv[v, :d] = row
     # a of k^-1
     nv = q.shape[0]
@@ -292,9 +377,18 @@ def mixed_dynamics_kernel(
     u = np.empty(nv)
     D = np.empty((6, 6))
     W = np.empty((6, 6))
+    Ia = np.empty((6, 6))
+    pa = np.empty(6)
     gamma = np.empty(6)
     scratch = np.empty(6)
-    for j in range(nb - 1, 0, -1):
+    if modal is not None:
+        m_inv = np.zeros_like(m_A)
+    for j in range(nb - 1, -1, -1):
+        if modal is not None:
+            if modal[0][j, 0] > 0:
+                _condense_modal(modal[0][j, 0], IA[j], pA[j], Mc[j], m_A[j], e_A[j], m_inv[j])
+        if j == 0:
+            break
         i = parent[j]
         d, s = joint_dof[j], v_start[j]
         if d == 0 or imposed[s]:
@@ -305,50 +399,58 @@ def mixed_dynamics_kernel(
                     gamma[r] += S[s + k, r] * ddq_imposed[s + k]
             matvec6_into(IA[j], gamma, scratch)
             for r in range(6):
-                pA[i, r] += pA[j, r] + scratch[r]                           # eq. 65
+                pa[r] = pA[j, r] + scratch[r]
                 for col in range(6):
-                    IA[i, r, col] += IA[j, r, col]                          # eq. 62
-            continue
-        # bo(j) = 0 (eqs. 58-61): U = M^+ A, k = A^T M^+ A, u = tau + A^T F^+
-        for k in range(d):
-            matvec6_into(IA[j], S[s + k], U[s + k])
-        for a in range(d):
-            u[s + a] = tau_imposed[s + a]
-            for b in range(d):   # passive spring-damper
-                u[s + a] -= (joint_stiffness[s + a, b] * q[s + b]
-                             + joint_damping[s + a, b] * dq[s + b])
-            for r in range(6):
-                u[s + a] -= S[s + a, r] * pA[j, r]
-            for b in range(d):
-                D[a, b] = 0.0
-                for r in range(6):
-                    D[a, b] += S[s + a, r] * U[s + b, r]
-        if d == 1:
-            D_inv[s, 0] = 1.0 / D[0, 0]
+                    Ia[r, col] = IA[j, r, col]
         else:
-            _spd_inverse(D, d, D_inv[s:s + d], W)
-        # W = U k^-1; Ia = M^+ - W U^T (eqs. 59-60);
-        # pa = p^A + Ia c + W u = p^A + M^+ c + W (u - U^T c) (eqs. 61, 65)
-        for r in range(6):
-            for b in range(d):
-                W[r, b] = 0.0
-                for a in range(d):
-                    W[r, b] += U[s + a, r] * D_inv[s + a, b]
-        for a in range(d):
-            gamma[a] = u[s + a]
-            for r in range(6):
-                gamma[a] -= U[s + a, r] * c[j, r]
-        matvec6_into(IA[j], c[j], scratch)
-        for r in range(6):
-            bias = pA[j, r] + scratch[r]
+            # bo(j) = 0 (eqs. 58-61): U = M^+ A, k = A^T M^+ A, u = tau + A^T F^+
+            for k in range(d):
+                matvec6_into(IA[j], S[s + k], U[s + k])
             for a in range(d):
-                bias += W[r, a] * gamma[a]
-            pA[i, r] += bias
-            for col in range(6):
-                update = 0.0
+                u[s + a] = tau_imposed[s + a]
+                for b in range(d):   # passive spring-damper
+                    u[s + a] -= (joint_stiffness[s + a, b] * q[s + b]
+                                 + joint_damping[s + a, b] * dq[s + b])
+                for r in range(6):
+                    u[s + a] -= S[s + a, r] * pA[j, r]
+                for b in range(d):
+                    D[a, b] = 0.0
+                    for r in range(6):
+                        D[a, b] += S[s + a, r] * U[s + b, r]
+            if d == 1:
+                D_inv[s, 0] = 1.0 / D[0, 0]
+            else:
+                _spd_inverse(D, d, D_inv[s:s + d], W)
+            # W = U k^-1; Upsilon = M^+ - W U^T (eqs. 59-60);
+            # gamma-term: pa = p^A + Upsilon c + W u = p^A + M^+ c + W (u - U^T c) (eq. 61)
+            for r in range(6):
+                for b in range(d):
+                    W[r, b] = 0.0
+                    for a in range(d):
+                        W[r, b] += U[s + a, r] * D_inv[s + a, b]
+            for a in range(d):
+                gamma[a] = u[s + a]
+                for r in range(6):
+                    gamma[a] -= U[s + a, r] * c[j, r]
+            matvec6_into(IA[j], c[j], scratch)
+            for r in range(6):
+                pa[r] = pA[j, r] + scratch[r]
                 for a in range(d):
-                    update += W[r, a] * U[s + a, col]
-                IA[i, r, col] += IA[j, r, col] - update                     # eq. 62
+                    pa[r] += W[r, a] * gamma[a]
+                for col in range(6):
+                    update = 0.0
+                    for a in range(d):
+                        update += W[r, a] * U[s + a, col]
+                    Ia[r, col] = IA[j, r, col] - update
+        # accumulate on the parent (eqs. 62-66)
+        for r in range(6):
+            pA[i, r] += pa[r]
+            for col in range(6):
+                IA[i, r, col] += Ia[r, col]
+        if modal is not None:
+            if modal[0][i, 0] > 0:
+                _accumulate_on_tip(modal[0][i, 0], Ia, pa, S_tip[i], c_tip[i], IA[i], pA[i],
+                                   Mc[i], m_A[i], e_A[i])
 
     # Locomotion model (eq. 22): M_0^+ A_0 = F_0^+ = -pA_0, unless the base motion is imposed.
     A = np.empty((nb, 6))
@@ -366,50 +468,87 @@ def mixed_dynamics_kernel(
         for r in range(6):
             A[0, r] = -A[0, r]
 
-    # Second forward recursion (eqs. 69-72).
+    # Second forward recursion (eqs. 69-73).
     ddq = ddq_imposed.copy()
     tau = tau_imposed.copy()
     body_acceleration = np.empty((nb, 6))
-    Ad_inv_twist_into(poses[0], A[0], body_acceleration[0])
+    A_distal = np.empty((nb, 6))
     a = np.empty(6)
     f = np.empty(6)
-    for j in range(1, nb):
+    for j in range(nb):
         d, s = joint_dof[j], v_start[j]
-        for r in range(6):
-            a[r] = A[parent[j], r] + c[j, r]                                # eq. 69
-        if d > 0 and not imposed[s]:
-            for b in range(d):                                              # eq. 71
-                scratch[b] = u[s + b]
-                for r in range(6):
-                    scratch[b] -= U[s + b, r] * a[r]
-            for b in range(d):
-                ddq[s + b] = 0.0
+        if j > 0:
+            for r in range(6):
+                a[r] = A_distal[parent[j], r] + c[j, r]                     # eq. 69
+            if d > 0 and not imposed[s]:
+                for b in range(d):                                          # eq. 71
+                    scratch[b] = u[s + b]
+                    for r in range(6):
+                        scratch[b] -= U[s + b, r] * a[r]
+                for b in range(d):
+                    ddq[s + b] = 0.0
+                    for k in range(d):
+                        ddq[s + b] += D_inv[s + b, k] * scratch[k]
+            for r in range(6):
                 for k in range(d):
-                    ddq[s + b] += D_inv[s + b, k] * scratch[k]
+                    a[r] += S[s + k, r] * ddq[s + k]                        # eq. 72
+                A[j, r] = a[r]
+            matvec6_into(IA[j], a, f)
+            for r in range(6):
+                f[r] += pA[j, r]
+            if d > 0 and imposed[s]:
+                for k in range(d):                                          # eq. 70
+                    tau[s + k] = 0.0
+                    for r in range(6):
+                        tau[s + k] += S[s + k, r] * f[r]
+                    for b in range(d):   # the actuator supplies what the spring-damper does not
+                        tau[s + k] += (joint_stiffness[s + k, b] * q[s + b]
+                                       + joint_damping[s + k, b] * dq[s + b])
+            Ad_transpose_wrench_into(poses[j], f, body_wrench[j])
+        Ad_inv_twist_into(poses[j], A[j], body_acceleration[j])
         for r in range(6):
-            for k in range(d):
-                a[r] += S[s + k, r] * ddq[s + k]                            # eq. 72
-            A[j, r] = a[r]
-        matvec6_into(IA[j], a, f)
-        for r in range(6):
-            f[r] += pA[j, r]
-        if d > 0 and imposed[s]:
-            for k in range(d):                                              # eq. 70
-                tau[s + k] = 0.0
-                for r in range(6):
-                    tau[s + k] += S[s + k, r] * f[r]
-                for b in range(d):   # the actuator supplies what the spring-damper does not
-                    tau[s + k] += (joint_stiffness[s + k, b] * q[s + b]
-                                   + joint_damping[s + k, b] * dq[s + b])
-        Ad_transpose_wrench_into(poses[j], f, body_wrench[j])
-        Ad_inv_twist_into(poses[j], a, body_acceleration[j])
+            A_distal[j, r] = A[j, r]
+        if modal is not None:
+            if modal[0][j, 0] > 0:
+                _modal_accelerations(modal[0][j, 0], modal[0][j, 1], A[j], Mc[j], e_A[j],
+                                     m_inv[j], S_tip[j], c_tip[j], ddq, tau, A_distal[j])
     return body_acceleration[0].copy(), ddq, tau, body_wrench, body_acceleration, poses
+
+
+@numba.njit(cache=True, inline="always")
+def _condense_modal(ne, IA, pA, Mc, m, e, m_inv):
+    """Modal condensation (eqs. 67-68): IA -= Mc^T m^-1 Mc, pA -= Mc^T m^-1 e; m_inv = m^-1."""
+    m_inv[:ne, :ne] = np.linalg.inv(m[:ne, :ne])
+    W = Mc[:ne].T @ m_inv[:ne, :ne]
+    IA -= W @ Mc[:ne]
+    pA -= W @ e[:ne]
+
+
+@numba.njit(cache=True, inline="always")
+def _accumulate_on_tip(ne, Ia, pa, S_tip, c_tip, IA, pA, Mc, m, e):
+    """A child hanging at the tip of a modal parent (eqs. 63-66): its articulated wrench
+    ``Ia (A_parent + S_tip r_ddot + c_tip) + pa`` couples to the parent's modal rows."""
+    bias = pa + Ia @ c_tip
+    pA += Ia @ c_tip
+    S = S_tip[:, :ne]
+    Mc[:ne] += S.T @ Ia
+    m[:ne, :ne] += S.T @ Ia @ S
+    e[:ne] += S.T @ bias
+
+
+@numba.njit(cache=True, inline="always")
+def _modal_accelerations(ne, start, A, Mc, e, m_inv, S_tip, c_tip, ddq, tau, A_distal):
+    """Modal accelerations (eq. 73) and the tip acceleration children see."""
+    r_ddot = -(m_inv[:ne, :ne] @ (Mc[:ne] @ A + e[:ne]))
+    ddq[start:start + ne] = r_ddot
+    tau[start:start + ne] = 0.0
+    A_distal += S_tip[:, :ne] @ r_ddot + c_tip
 
 
 @numba.njit(cache=True)
 def acceleration_kernel(
     parent, joint_kind, joint_placement, joint_basis, joint_offset, joint_dof, v_start,
-    joint_stiffness, joint_damping, body_mass, body_com, body_rotational_inertia, gravity,
+    modal, joint_stiffness, joint_damping, body_mass, body_com, body_rotational_inertia, gravity,
     base_pose, base_twist, q, dq, imposed, ddq_imposed, tau_imposed,
     base_imposed, base_acceleration_imposed, external_wrench, added_inertia,
 ):
@@ -418,8 +557,8 @@ def acceleration_kernel(
     outputs into Python objects (about 2 us saved per call)."""
     base_acceleration, ddq, _, _, _, _ = mixed_dynamics_kernel(
         parent, joint_kind, joint_placement, joint_basis, joint_offset, joint_dof, v_start,
-        joint_stiffness, joint_damping, body_mass, body_com, body_rotational_inertia, gravity,
-        base_pose, base_twist, q, dq, imposed, ddq_imposed, tau_imposed,
+        modal, joint_stiffness, joint_damping, body_mass, body_com, body_rotational_inertia,
+        gravity, base_pose, base_twist, q, dq, imposed, ddq_imposed, tau_imposed,
         base_imposed, base_acceleration_imposed, external_wrench, added_inertia,
     )
     out = np.empty(6 + ddq.shape[0])

@@ -57,6 +57,11 @@ def _imposed_mask(model, imposed):
     mask = np.asarray(imposed)
     if mask.shape != (model.nv,) or mask.dtype != np.bool_:
         raise field_error(StateError, "imposed", imposed, f"must be a bool array of shape ({model.nv},)")
+    for j in model.modal_bodies:
+        start, count = model.modal_index[j, 1], model.modal_index[j, 0]
+        if mask[start:start + count].any():
+            raise field_error(StateError, "imposed", mask[start:start + count].tolist(),
+                              f"modal coordinates of {model.body_names[j]!r} cannot be imposed")
     for j in model.multi_dof_bodies:
         start, dof = model.v_start[j], model.joint_dof[j]
         if mask[start:start + dof].any() != mask[start:start + dof].all():
@@ -126,14 +131,14 @@ def forward_dynamics(model, state, joint_torque=None, external_wrench=None, adde
 
 def inverse_dynamics(model, state, joint_acceleration=None, external_wrench=None,
                      added_inertia=None, base_acceleration=None):
-    """Inverse dynamics: every joint acceleration imposed.
+    """Inverse dynamics: every joint acceleration imposed (modal coordinates stay free).
 
     For a free-floating system the base acceleration is still an output: the motion the
     reference body takes when the joints follow ``joint_acceleration``. With
     ``base_acceleration`` given, this is the classical inverse dynamics of a moving-base tree.
     See :func:`mixed_dynamics` for arguments.
     """
-    return mixed_dynamics(model, state, imposed=np.ones(model.nv, dtype=np.bool_),
+    return mixed_dynamics(model, state, imposed=model.joint_coordinates,
                           joint_acceleration=joint_acceleration,
                           external_wrench=external_wrench, added_inertia=added_inertia,
                           base_acceleration=base_acceleration)

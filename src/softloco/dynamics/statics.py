@@ -24,7 +24,7 @@ def _load_wrench(model, t, base_pose, q, dq, loads):
     """Sum of the loads' external wrenches (nb, 6) and added inertias (or empty arrays)."""
     if not loads:
         return np.zeros((0, 6)), _NO_INERTIA
-    poses, V, _, _ = tree_kinematics(*model.kernel_arrays[:7], base_pose, np.zeros(6), q, dq)
+    poses, V = tree_kinematics(*model.kinematics_arrays, base_pose, np.zeros(6), q, dq)[:2]
     twists = np.empty((model.nb, 6))
     for j in range(model.nb):
         Ad_inv_twist_into(poses[j], V[j], twists[j])
@@ -49,9 +49,9 @@ def holding_torque(model, q, dq=None, base_pose=None, loads=(), load_factor=1.0,
     ddq = np.zeros(nv) if joint_acceleration is None else joint_acceleration
     base_pose = np.eye(4) if base_pose is None else base_pose
     wrench, added = _load_wrench(model, 0.0, base_pose, q, dq, loads)
-    arrays = model.kernel_arrays[:-1] + (load_factor * model.gravity,)
+    arrays = model.kernel_arrays_with_gravity(load_factor * model.gravity)
     _, _, tau, _, _, _ = mixed_dynamics_kernel(
-        *arrays, base_pose, np.zeros(6), q, dq, np.ones(nv, dtype=np.bool_), ddq, np.zeros(nv),
+        *arrays, base_pose, np.zeros(6), q, dq, model.joint_coordinates, ddq, np.zeros(nv),
         True, np.zeros(6), load_factor * wrench, added,
     )
     return tau

@@ -1,5 +1,29 @@
-"""Time integration of a mobile multibody system (base pose on SE(3), joints in R^n)."""
+"""Time integration of a mobile multibody system: base pose on SE(3), joints in R^n.
 
-from softloco.integrate.fixed_step import rk4_step, simulate_fixed_step
+``simulate(model, initial_state, duration, ...)`` returns a :class:`Trajectory`. Methods: adaptive
+DOP853 and DOPRI5, Radau IIA for stiff systems, fixed-step RK4, all Lie-group (Munthe-Kaas)
+integrators with compiled loops; joint laws in :mod:`softloco.integrate.laws`. See
+docs/integration.md.
+"""
 
-__all__ = ["rk4_step", "simulate_fixed_step"]
+from softloco.integrate.laws import (
+    PD,
+    Constant,
+    Damper,
+    Harmonic,
+    Spring,
+    Tabulated,
+    TimeLaw,
+    TorqueLaw,
+    TorqueProfile,
+    UserMotion,
+    UserTorque,
+)
+from softloco.integrate.simulate import DivergenceError, coordinate_names, simulate
+from softloco.integrate.trajectory import Statistics, Trajectory
+
+__all__ = [
+    "PD", "Constant", "Damper", "DivergenceError", "Harmonic", "Spring", "Statistics",
+    "Tabulated", "TimeLaw", "TorqueLaw", "TorqueProfile", "Trajectory", "UserMotion",
+    "UserTorque", "coordinate_names", "simulate",
+]

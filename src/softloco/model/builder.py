@@ -21,6 +21,7 @@ class BodyDescription:
     joint_name: str | None
     placement: np.ndarray
     inertia: RigidInertia
+    modal: object = None
 
 
 class ModelBuilder:
@@ -124,17 +125,20 @@ class ModelBuilder:
         and clamp the beam to the hub. Bodies attached with ``parent=name`` hang at the tip; a
         ``FixedJoint`` with no placement there becomes the beam's tip strain joint.
         """
+        from softloco.bodies.ffa import FloatingFrame
         from softloco.bodies.gea import GeometricallyExact, segment_inertia, strain_joint
 
         discretization = discretization or GeometricallyExact()
-        if not isinstance(discretization, GeometricallyExact):
+        if not isinstance(discretization, GeometricallyExact | FloatingFrame):
             raise field_error(ModelError, "discretization", discretization,
-                              "must be a GeometricallyExact discretization")
+                              "must be GeometricallyExact(...) or FloatingFrame(...)")
         if name in self._beams or name in self._names:
             raise field_error(ModelError, "name", name, "is already used by a body or beam")
         if parent is not None and parent in self._beams:
             parent, _, tip = self._beam_tip(parent, None, placement, name)
             placement = tip
+        if isinstance(discretization, FloatingFrame):
+            return self._add_modal_beam(name, beam, parent, placement, discretization)
         n, points = discretization.segments, discretization.inertia_points
         h = beam.length / n
         segments, joints, abscissae, lengths = [], [], [], []
@@ -157,6 +161,21 @@ class ModelBuilder:
         self._beams[name] = dict(name=name, beam=beam, discretization=discretization,
                                  segment_bodies=tuple(segments), joint_names=joints,
                                  joint_abscissae=abscissae, joint_lengths=lengths, h=h)
+        return name
+
+    def _add_modal_beam(self, name, beam, parent, placement, discretization):
+        """A floating-frame beam: one modal body clamped at its root (children hang at its tip)."""
+        from softloco.bodies.ffa import compile_modal_body
+        from softloco.model.joints import FixedJoint
+
+        if parent is None:
+            raise field_error(ModelError, "parent", None,
+                              f"a floating-frame beam ({name!r}) needs a rigid parent: the "
+                              "reference body must be rigid")
+        modal = compile_modal_body(beam, discretization)
+        self.add_body(name, parent, FixedJoint(), modal.rigid_inertia, placement=placement,
+                      joint_name=f"{name}.root")
+        self._bodies[-1] = BodyDescription(**{**self._bodies[-1].__dict__, "modal": modal})
         return name
 
     def _beam_tip(self, beam_name, joint, placement, child):
@@ -210,7 +229,10 @@ class ModelBuilder:
         joint_basis = np.zeros((nb, 6, 6))
         joint_offset = np.zeros((nb, 6))
         joint_dof = np.zeros(nb, dtype=np.int64)
-        nv = sum(body.joint.dof for body in self._bodies[1:])
+        block = [0] + [body.joint.dof + (body.modal.count if body.modal else 0)
+                       for body in self._bodies[1:]]
+        starts = np.concatenate(([0], np.cumsum(block)[:-1]))
+        nv = sum(block)
         joint_stiffness = np.zeros((nv, 6))
         joint_damping = np.zeros((nv, 6))
         body_inertia = np.zeros((nb, 6, 6))
@@ -228,7 +250,7 @@ class ModelBuilder:
             joint_dof[j] = body.joint.dof
             joint_basis[j, :, : body.joint.dof] = body.joint.basis
             joint_offset[j] = body.joint.offset
-            start, dof = joint_dof[:j].sum(), body.joint.dof
+            start, dof = starts[j], body.joint.dof
             joint_stiffness[start:start + dof, :dof] = body.joint.stiffness
             joint_damping[start:start + dof, :dof] = body.joint.damping
         return Model(
@@ -249,6 +271,7 @@ class ModelBuilder:
             descriptions=tuple(self._bodies),
             frames={name: (index[body], placement) for name, (body, placement) in self._frames.items()},
             beams=_beam_layouts(self._beams, index),
+            modal_bodies={j: body.modal for j, body in enumerate(self._bodies) if body.modal},
         )
 
 

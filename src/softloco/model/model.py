@@ -5,6 +5,9 @@ import numpy as np
 from softloco.errors import ModelError, field_error
 
 
+_GRAVITY = 13  # index of gravity in Model.kernel_arrays
+
+
 class Model:
     """A free-floating tree of bodies, compiled to flat arrays. Built by :class:`ModelBuilder`.
 
@@ -48,6 +51,8 @@ class Model:
         Rotational inertias about the centres of mass, body axes, kg m^2.
     gravity : (3,) float64
         World-frame gravitational acceleration, m/s^2.
+    joint_coordinates : (nv,) bool
+        True for the coordinates of joints, False for modal coordinates (never imposed).
     frames : dict
         Named frames ``{name: (body index, (4, 4) placement in the body frame)}``.
     beams : dict
@@ -58,10 +63,13 @@ class Model:
                  joint_basis, joint_offset, joint_dof, joint_stiffness, joint_damping,
                  body_inertia, body_com,
                  body_rotational_inertia, gravity, descriptions=(), frames=None,
-                 beams=None):
+                 beams=None, modal_bodies=None):
         self.body_names = tuple(body_names)
         self.nb = len(self.body_names)
-        self.nv = int(joint_dof.sum())
+        modal_bodies = dict(modal_bodies or {})
+        modal_dof = np.array([modal_bodies[j].count if j in modal_bodies else 0
+                              for j in range(len(body_names))], dtype=np.int64)
+        self.nv = int(joint_dof.sum() + modal_dof.sum())
         self.nq = self.nv
         self.parent = parent
         self.joint_kind = joint_kind
@@ -71,7 +79,10 @@ class Model:
         self.joint_dof = joint_dof
         self.joint_stiffness = joint_stiffness
         self.joint_damping = joint_damping
-        self.v_start = np.concatenate(([0], np.cumsum(joint_dof)[:-1])).astype(np.int64)
+        block = joint_dof + modal_dof
+        self.v_start = np.concatenate(([0], np.cumsum(block)[:-1])).astype(np.int64)
+        self.modal_bodies = modal_bodies
+        self._pack_modal(modal_dof)
         self.body_inertia = body_inertia
         self.body_mass = body_inertia[:, 0, 0].copy()
         self.body_com = body_com
@@ -81,14 +92,34 @@ class Model:
         self.frames = dict(frames or {})
         self.beams = dict(beams or {})
         self._joint_names_all = tuple(joint_names_all)
-        self.joint_names = tuple(
-            name for name, dof in zip(joint_names_all, joint_dof, strict=True) if dof > 0
-        )
+        self._blocks = {}
+        for j, (name, dof) in enumerate(zip(joint_names_all, joint_dof, strict=True)):
+            if dof > 0:
+                self._blocks[name] = slice(int(self.v_start[j]), int(self.v_start[j] + dof))
+            if modal_dof[j] > 0:
+                start = int(self.v_start[j] + dof)
+                self._blocks[f"{body_names[j]}.modes"] = slice(start, start + int(modal_dof[j]))
+        self.joint_names = tuple(self._blocks)
         #: the model arrays in the order the compiled kernels take them
+        #: None without modal bodies (the kernels then compile their modal branches away)
+        self.modal_arrays = None if not modal_bodies else (
+            self.modal_index, self.modal_tip_shapes, self.modal_length, self.modal_point_scalars,
+            self.modal_point_inertia, self.modal_point_shapes, self.modal_stiffness,
+            self.modal_damping,
+        )
+        self.kinematics_arrays = (
+            self.parent, self.joint_kind, self.joint_placement, self.joint_basis,
+            self.joint_offset, self.joint_dof, self.v_start, self.modal_arrays,
+        )
         self.kernel_arrays = self._kernel_arrays()
+        self.joint_coordinates = np.ones(self.nv, dtype=np.bool_)
+        for j, body in modal_bodies.items():
+            start = self.v_start[j] + joint_dof[j]
+            self.joint_coordinates[start:start + body.count] = False
         self.multi_dof_bodies = tuple(int(j) for j in np.flatnonzero(joint_dof > 1))
-        for array in (*self.kernel_arrays, body_inertia):
-            array.setflags(write=False)
+        for array in (*self.kernel_arrays, *(self.modal_arrays or ()), body_inertia):
+            if isinstance(array, np.ndarray):
+                array.setflags(write=False)
 
 
     @property
@@ -104,10 +135,43 @@ class Model:
                               f"not in {list(self.body_names)}") from None
 
     def _kernel_arrays(self):
-        return (self.parent, self.joint_kind, self.joint_placement, self.joint_basis,
-                self.joint_offset, self.joint_dof, self.v_start, self.joint_stiffness,
-                self.joint_damping, self.body_mass, self.body_com, self.body_rotational_inertia,
-                self.gravity)
+        return self.kinematics_arrays + (
+            self.joint_stiffness, self.joint_damping, self.body_mass, self.body_com,
+            self.body_rotational_inertia, self.gravity,
+        )
+
+    def kernel_arrays_with_gravity(self, gravity):
+        """``kernel_arrays`` with another gravity vector (3,) (load continuation, mass matrix)."""
+        arrays = list(self.kernel_arrays)
+        arrays[_GRAVITY] = np.asarray(gravity, dtype=float)
+        return tuple(arrays)
+
+    def _pack_modal(self, modal_dof):
+        """Flat arrays of the modal bodies (see :mod:`softloco.dynamics.modal`)."""
+        nb, bodies = len(self.body_names), self.modal_bodies
+        NE = int(modal_dof.max()) if nb else 0
+        points = [bodies[j].scalars.shape[0] for j in sorted(bodies)]
+        self.modal_index = np.zeros((nb, 4), dtype=np.int64)
+        self.modal_tip_shapes = np.zeros((nb, 2, 3, NE))
+        self.modal_length = np.zeros(nb)
+        self.modal_stiffness = np.zeros((nb, NE, NE))
+        self.modal_damping = np.zeros((nb, NE, NE))
+        self.modal_point_scalars = np.zeros((sum(points), 2))
+        self.modal_point_inertia = np.zeros((sum(points), 6, 6))
+        self.modal_point_shapes = np.zeros((sum(points), 2, 3, NE))
+        first = 0
+        for j in sorted(bodies):
+            body, ne = bodies[j], int(modal_dof[j])
+            count = body.scalars.shape[0]
+            self.modal_index[j] = (ne, self.v_start[j] + self.joint_dof[j], first, count)
+            self.modal_tip_shapes[j, :, :, :ne] = body.tip_shapes
+            self.modal_length[j] = body.length
+            self.modal_stiffness[j, :ne, :ne] = body.stiffness
+            self.modal_damping[j, :ne, :ne] = body.damping
+            self.modal_point_scalars[first:first + count] = body.scalars
+            self.modal_point_inertia[first:first + count] = body.inertia
+            self.modal_point_shapes[first:first + count, :, :, :ne] = body.shapes
+            first += count
 
     def joint_name_of_body(self, j):
         """Name of the joint that attaches body ``j`` to its parent."""
@@ -115,13 +179,9 @@ class Model:
 
     def joint_slice(self, name):
         """Slice of q (and v) holding the coordinates of the joint called ``name``."""
-        try:
-            j = self._joint_names_all.index(name)
-        except ValueError:
-            raise field_error(ModelError, "joint name", name,
-                              f"not in {list(self.joint_names)}") from None
-        start = int(self.v_start[j])
-        return slice(start, start + int(self.joint_dof[j]))
+        if name not in self._blocks:
+            raise field_error(ModelError, "joint name", name, f"not in {list(self.joint_names)}")
+        return self._blocks[name]
 
     def __repr__(self):
         return f"Model(bodies={self.nb}, nv={self.nv}, joints={list(self.joint_names)[:6]}...)"

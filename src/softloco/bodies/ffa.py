@@ -1,0 +1,103 @@
+"""Floating Frame Approach (the paper's Sections 5.1-5.2 and Appendix 2): a beam becomes one
+body, a floating (cantilever) frame at its root plus elastic deformation on a modal basis.
+
+The generalized Newton-Euler model (eq. 17) is integrated at run time by Gauss quadrature over
+``inertia_points`` sections with the exact kinematics of :mod:`softloco.dynamics.modal`; the
+modal stiffness and damping are constant:
+``K = int B^T K_s B dX`` and ``D = int B^T C_s B dX`` with the linear strain of the modes
+``B(X) = [Phi_d' + e1^ Phi_r; Phi_r']`` (6, ne) and the section stiffness K_s and viscous
+constants C_s of the beam.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from softloco.bodies.gea import gauss_legendre, segment_inertia
+from softloco.bodies.modes import ModalBasis
+from softloco.errors import ModelError, field_error
+
+_E1_HAT = np.array([[0.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]])
+
+
+@dataclass(frozen=True)
+class FloatingFrame:
+    """Discretization choice: a modal body on ``basis``; ``load_points`` Gauss points carry the
+    distributed loads (the paper uses 4), ``inertia_points`` integrate the inertia terms."""
+
+    basis: ModalBasis
+    load_points: int = 4
+    inertia_points: int = 12
+
+    def __post_init__(self):
+        if not isinstance(self.basis, ModalBasis):
+            raise field_error(ModelError, "basis", self.basis, "must be a softloco modal basis")
+        for name in ("load_points", "inertia_points"):
+            value = getattr(self, name)
+            if not isinstance(value, int | np.integer) or value < 1:
+                raise field_error(ModelError, name, value, "must be an integer >= 1")
+
+
+def section_inertia_density(beam, X):
+    """Section inertia per unit length (n, 6, 6) in the section frames, kg/m and kg m."""
+    p = beam.section.properties(X)
+    rho = beam.density
+    out = np.zeros((np.size(X), 6, 6))
+    for axis in range(3):
+        out[:, axis, axis] = rho * p.area
+    out[:, 3, 3] = rho * p.polar
+    out[:, 4, 4] = rho * p.I_n
+    out[:, 5, 5] = rho * p.I_a
+    return out
+
+
+def modal_strain_matrix(Phi_d, Phi_r, dPhi_d, dPhi_r):
+    """Linear strain of the modes B (n, 6, ne) = [Phi_d' + e1^ Phi_r; Phi_r']."""
+    return np.concatenate((dPhi_d + np.einsum("ab,nbk->nak", _E1_HAT, Phi_r), dPhi_r), axis=1)
+
+
+@dataclass(frozen=True)
+class ModalBody:
+    """Everything the compiled algorithm needs of one modal body.
+
+    scalars (n, 2): abscissa and weight of the inertia points; inertia (n, 6, 6); shapes
+    (n, 2, 3, ne): Phi_d and Phi_r; tip_shapes (2, 3, ne) at X = l; length (m); stiffness and
+    damping (ne, ne); names of the modes; rigid_inertia: the body's inertia at rest.
+    """
+
+    scalars: np.ndarray
+    inertia: np.ndarray
+    shapes: np.ndarray
+    tip_shapes: np.ndarray
+    length: float
+    stiffness: np.ndarray
+    damping: np.ndarray
+    names: tuple
+    rigid_inertia: object
+
+    @property
+    def count(self):
+        return self.shapes.shape[-1]
+
+
+def compile_modal_body(beam, discretization):
+    """The :class:`ModalBody` of ``beam`` on ``discretization.basis``."""
+    basis = discretization.basis.check(beam.length)
+    X, w = gauss_legendre(0.0, beam.length, discretization.inertia_points)
+    Phi_d, Phi_r, dPhi_d, dPhi_r = basis.evaluate(X)
+    B = modal_strain_matrix(Phi_d, Phi_r, dPhi_d, dPhi_r)
+    K_s, C_s = beam.section_stiffness(X), beam.section_damping(X)
+    stiffness = np.einsum("n,nak,na,nal->kl", w, B, K_s, B)
+    damping = np.einsum("n,nak,na,nal->kl", w, B, C_s, B)
+    tip_d, tip_r, _, _ = basis.evaluate(np.array([beam.length]))
+    return ModalBody(
+        scalars=np.column_stack((X, w)),
+        inertia=section_inertia_density(beam, X),
+        shapes=np.stack((Phi_d, Phi_r), axis=1),
+        tip_shapes=np.stack((tip_d[0], tip_r[0])),
+        length=beam.length,
+        stiffness=0.5 * (stiffness + stiffness.T),
+        damping=0.5 * (damping + damping.T),
+        names=basis.names,
+        rigid_inertia=segment_inertia(beam, 0.0, beam.length, discretization.inertia_points),
+    )

@@ -1,0 +1,208 @@
+"""Compiled Radau IIA (order 5) for stiff systems: Jacobian, simplified Newton, one step.
+
+The algorithm is Hairer and Wanner's RADAU5 (*Solving ODEs II*, Sec. IV.8) as SciPy's ``Radau``
+writes it, compiled, with two changes for the Lie-group state:
+
+* every step starts in the chart of its initial pose (theta = 0), so the Newton starting guess
+  extrapolated from the last step's collocation polynomial is shifted by that polynomial's end
+  value (a first-order change of chart, enough for a starting guess);
+* the Jacobian is structured: the kinematic rows are exact (``d theta_dot / d theta =
+  -ad(eta_0) / 2`` and ``I`` at theta = 0, ``dq_dot / d dq = I`` for free coordinates), the
+  dynamic rows are forward differences, one evaluation per free column (12 + 2 n_free).
+"""
+
+import math
+
+import numba
+import numpy as np
+
+from softloco.integrate.carry import (
+    C_JAC_CURRENT,
+    C_NFEV,
+    C_NJEV,
+    C_NLU,
+)
+from softloco.integrate.explicit import rms_norm
+from softloco.integrate.linalg import lu_factor, lu_solve
+from softloco.integrate.system import Q_START, derivative
+from softloco.integrate.tableaus import (
+    RADAU_C,
+    RADAU_E,
+    RADAU_MU_COMPLEX,
+    RADAU_MU_REAL,
+    RADAU_P,
+    RADAU_T,
+    RADAU_TI,
+)
+from softloco.spatial.lie import ad
+
+NEWTON_MAXITER = 6
+_EPS = np.finfo(np.float64).eps
+_SQRT_EPS = math.sqrt(_EPS)
+
+
+@numba.njit(cache=True, inline="always")
+def jacobian(system, t, anchor, y, f, rtol, atol, jac, counters):
+    """Structured Jacobian (n, n) of dy/dt at (t, y), theta = 0, written into ``jac``."""
+    n = y.shape[0]
+    nq = system.nq
+    jac[:, :] = 0.0
+    half_ad = -0.5 * ad(y[6:12])
+    for r in range(6):
+        jac[r, 6 + r] = 1.0
+        for col in range(6):
+            jac[r, col] = half_ad[r, col]
+    for k in range(system.nv):
+        if not system.imposed[k]:
+            jac[Q_START + k, Q_START + nq + k] = 1.0
+    perturbed = y.copy()
+    fp = np.empty(n)
+    for col in range(n):
+        if col >= Q_START and system.imposed[(col - Q_START) % nq]:
+            continue   # imposed coordinates: the right-hand side does not depend on them
+        delta = _SQRT_EPS * max(abs(y[col]), atol[col] / rtol)
+        perturbed[col] = y[col] + delta
+        delta = perturbed[col] - y[col]
+        derivative(system, t, anchor, perturbed, fp)
+        perturbed[col] = y[col]
+        counters[C_NFEV] += 1
+        for r in range(6, 12):
+            jac[r, col] = (fp[r] - f[r]) / delta
+        for r in range(Q_START + nq, n):
+            jac[r, col] = (fp[r] - f[r]) / delta
+    counters[C_NJEV] += 1
+    counters[C_JAC_CURRENT] = 1
+
+
+@numba.njit(cache=True)
+def factor_newton_matrices(jac, h, work, counters):
+    """Factor ``mu_real / h I - J`` and ``mu_complex / h I - J``; False if singular."""
+    n = jac.shape[0]
+    for r in range(n):
+        for col in range(n):
+            work.lu_real[r, col] = -jac[r, col]
+            work.lu_complex[r, col] = -jac[r, col]
+        work.lu_real[r, r] += RADAU_MU_REAL / h
+        work.lu_complex[r, r] += RADAU_MU_COMPLEX / h
+    counters[C_NLU] += 1
+    ok = lu_factor(work.lu_real, work.pivots_real)
+    ok = lu_factor(work.lu_complex, work.pivots_complex) and ok
+    work.valid[0] = 1 if ok else 0
+    return ok
+
+
+@numba.njit(cache=True)
+def starting_guess(sol, have_sol, h, h_prev, Z):
+    """Newton starting guess Z (3, n): the last step's collocation polynomial extrapolated to
+    ``t + c_i h``, minus its value at the step's end (the change of chart); zero if none."""
+    Z[:, :] = 0.0
+    if not have_sol:
+        return
+    n = sol.shape[0]
+    for i in range(3):
+        x = 1.0 + h * RADAU_C[i] / h_prev
+        for r in range(n):
+            Z[i, r] = (sol[r, 0] * (x - 1.0) + sol[r, 1] * (x * x - 1.0)
+                       + sol[r, 2] * (x * x * x - 1.0))
+
+
+@numba.njit(cache=True, inline="always")
+def solve_collocation(system, t, anchor, y, h, Z, scale, tol, work, counters):
+    """Simplified Newton iteration on the collocation system (Z (3, n) updated in place).
+
+    Returns (converged, iterations, rate of convergence or NaN).
+    """
+    n = y.shape[0]
+    W = RADAU_TI @ Z
+    F = np.empty((3, n))
+    stage = np.empty(n)
+    f_real = np.empty(n)
+    f_complex = np.empty(n, dtype=np.complex128)
+    mu_real = RADAU_MU_REAL / h
+    mu_complex = RADAU_MU_COMPLEX / h
+    dw_norm_old, rate = math.nan, math.nan
+    for k in range(NEWTON_MAXITER):
+        for i in range(3):
+            for r in range(n):
+                stage[r] = y[r] + Z[i, r]
+            derivative(system, t + RADAU_C[i] * h, anchor, stage, F[i])
+        counters[C_NFEV] += 3
+        if not np.all(np.isfinite(F)):
+            return False, k + 1, rate
+        for r in range(n):
+            f_real[r] = (RADAU_TI[0, 0] * F[0, r] + RADAU_TI[0, 1] * F[1, r]
+                         + RADAU_TI[0, 2] * F[2, r] - mu_real * W[0, r])
+            f_complex[r] = (complex(RADAU_TI[1, 0], RADAU_TI[2, 0]) * F[0, r]
+                            + complex(RADAU_TI[1, 1], RADAU_TI[2, 1]) * F[1, r]
+                            + complex(RADAU_TI[1, 2], RADAU_TI[2, 2]) * F[2, r]
+                            - mu_complex * complex(W[1, r], W[2, r]))
+        lu_solve(work.lu_real, work.pivots_real, f_real)
+        lu_solve(work.lu_complex, work.pivots_complex, f_complex)
+        total = 0.0
+        for r in range(n):
+            total += ((f_real[r] / scale[r]) ** 2 + (f_complex[r].real / scale[r]) ** 2
+                      + (f_complex[r].imag / scale[r]) ** 2)
+        dw_norm = math.sqrt(total / (3 * n))
+        if not math.isnan(dw_norm_old):
+            rate = dw_norm / dw_norm_old
+        if not math.isnan(rate) and (
+                rate >= 1.0 or rate ** (NEWTON_MAXITER - k) / (1.0 - rate) * dw_norm > tol):
+            return False, k + 1, rate
+        for r in range(n):
+            W[0, r] += f_real[r]
+            W[1, r] += f_complex[r].real
+            W[2, r] += f_complex[r].imag
+        Z[:, :] = RADAU_T @ W
+        if dw_norm == 0.0 or (not math.isnan(rate) and rate / (1.0 - rate) * dw_norm < tol):
+            return True, k + 1, rate
+        dw_norm_old = dw_norm
+    return False, NEWTON_MAXITER, rate
+
+
+@numba.njit(cache=True)
+def predict_factor(h_abs, h_abs_old, error, error_old):
+    """Gustafsson's predictive step-size factor (Hairer-Wanner IV.8 (8.21))."""
+    if math.isnan(error_old) or math.isnan(h_abs_old) or error == 0.0:
+        multiplier = 1.0
+    else:
+        multiplier = h_abs / h_abs_old * (error_old / error) ** 0.25
+    if error == 0.0:
+        return math.inf
+    return min(1.0, multiplier) * error ** -0.25
+
+
+@numba.njit(cache=True, inline="always")
+def error_estimate(system, t, anchor, y, f, Z, h, y_new, rtol, atol, retry, work, counters):
+    """Radau's embedded error norm of the step (Z the converged stages)."""
+    n = y.shape[0]
+    ze = np.empty(n)
+    for r in range(n):
+        ze[r] = (Z[0, r] * RADAU_E[0] + Z[1, r] * RADAU_E[1] + Z[2, r] * RADAU_E[2]) / h
+    error = f + ze
+    lu_solve(work.lu_real, work.pivots_real, error)
+    scale = np.empty(n)
+    for r in range(n):
+        scale[r] = atol[r] + rtol * max(abs(y[r]), abs(y_new[r]))
+    norm = rms_norm(error, scale)
+    if retry and norm > 1.0:
+        # after a rejection, one more solve with f(y + error) filters stiff components
+        fe = np.empty(n)
+        derivative(system, t, anchor, y + error, fe)
+        counters[C_NFEV] += 1
+        error = fe + ze
+        lu_solve(work.lu_real, work.pivots_real, error)
+        norm = rms_norm(error, scale)
+    return norm
+
+
+@numba.njit(cache=True)
+def dense_coefficients(Z, out):
+    """Collocation polynomial ``Z^T P`` (n, 3): y(t + x h) = y + out @ [x, x^2, x^3]."""
+    out[:, :] = Z.T @ RADAU_P
+
+
+@numba.njit(cache=True)
+def dense_value(sol, y, x, out):
+    """State at the fraction x of the last step from its collocation polynomial ``sol``."""
+    for r in range(y.shape[0]):
+        out[r] = y[r] + x * (sol[r, 0] + x * (sol[r, 1] + x * sol[r, 2]))

@@ -1,0 +1,255 @@
+"""The right-hand side the integrators advance: state vector, joint laws, loads, dynamics.
+
+State vector (one flat (n,) float64 array, blocks in this order):
+
+======================  =======  ==========================================================
+block                   size     meaning
+======================  =======  ==========================================================
+``theta``               6        base pose in a local chart: ``g_0 = anchor exp(theta^)``
+``base_twist``          6        eta_0, body frame, ``[m/s; rad/s]``
+``q``                   nq       joint coordinates (the modal coordinates of floating-frame
+                                 bodies are blocks of q, so they need no block of their own)
+``dq``                  nv       joint velocities
+======================  =======  ==========================================================
+
+The chart's ``anchor`` (4, 4) is the base pose at the start of the current step; ``theta`` is
+reset to zero after every step (Runge-Kutta-Munthe-Kaas), and ``d theta/dt = T(theta)^-1 eta_0``
+with ``T`` the right tangent operator of SE(3). Imposed joint coordinates are overwritten by
+their laws at every evaluation, and their derivatives are the laws' derivatives.
+
+Loads (the interface of docs/integration.md) are Python objects: when there are any, or any
+``User*`` law, each evaluation calls Python once through ``numba.objmode`` (about 2 us plus the
+loads' own time). Without them, the whole evaluation is compiled.
+
+Compilation. Every compiled function that calls the dynamics kernels, directly or through
+other compiled functions, links them and re-optimises them (6-12 s each on this machine). So
+only :func:`derivative`, :func:`energies` and the driver's ``_sample`` call the kernels; the
+integrators' functions that call :func:`derivative` are ``inline="always"`` and compile inside
+the single entry point :func:`softloco.integrate.driver.advance`.
+"""
+
+import threading
+from typing import NamedTuple
+
+import numba
+import numpy as np
+
+from softloco.dynamics.kernels import mixed_dynamics_kernel, tree_kinematics
+from softloco.dynamics.kinematics import _invariants
+from softloco.errors import StateError, field_error
+from softloco.integrate.laws import (
+    apply_motions,
+    evaluate_python_laws,
+    time_law_values,
+    torque_law_values,
+)
+from softloco.spatial.action import Ad_inv_twist_into, compose_into
+from softloco.spatial.lie import exp_se3, tangent_se3_inv
+
+#: offset of the joint coordinates in the state vector
+Q_START = 12
+
+
+class RunSystem(NamedTuple):
+    """The compiled inputs of one run (everything the right-hand side reads).
+
+    kernel : tuple          ``model.kernel_arrays`` (what the dynamics kernel reads).
+    kinematics : tuple      ``model.kinematics_arrays`` (what the kinematics kernel reads).
+    inertia : tuple         ``(body_mass, body_com, body_rotational_inertia, gravity)``.
+    springs : tuple         ``(joint_dof, v_start, joint_stiffness)``.
+    laws : LawTable         compiled motion and torque laws.
+    imposed : (nv,) bool    coordinates whose motion is imposed.
+    fixed_base : bool       True: d eta_0/dt = 0 (a clamp, or a uniformly moving base).
+    python_laws : int       number of :class:`UserMotion` laws (evaluated in Python).
+    python_forces : bool    True if loads or :class:`UserTorque` laws must be called.
+    nq, nv : int            joint coordinate and velocity counts.
+    """
+
+    kernel: tuple
+    kinematics: tuple
+    inertia: tuple
+    springs: tuple
+    laws: tuple
+    imposed: np.ndarray
+    fixed_base: bool
+    python_laws: int
+    python_forces: bool
+    nq: int
+    nv: int
+
+
+def state_size(system):
+    """Length n of the state vector of ``system``."""
+    return Q_START + system.nq + system.nv
+
+
+class PythonInputs:
+    """The Python side of a run: :class:`UserMotion` laws, :class:`UserTorque` laws and loads.
+
+    A load is any object with ``wrenches(t, model, poses, body_twists)`` returning
+    ``(external_wrench (nb, 6) or None, added_inertia (nb, 6, 6) or None)`` in body frames;
+    ``poses`` (nb, 4, 4) and ``body_twists`` (nb, 6) are read-only inputs.
+    """
+
+    def __init__(self, model, python_laws=(), python_torques=(), loads=()):
+        self.model = model
+        self.python_laws = tuple(python_laws)
+        self.python_torques = tuple(python_torques)
+        self.loads = tuple(loads)
+
+    def motion_values(self, t):
+        """(P, 3) values ``r, r_dot, r_ddot`` of the Python time laws at ``t``."""
+        return evaluate_python_laws(self.python_laws, t)
+
+    def forces(self, t, poses, body_twists, base_pose, base_twist, q, dq):
+        """Summed load wrenches and added inertias, and the Python torques (nv,) at ``t``."""
+        nb = self.model.nb
+        wrench, added = None, None
+        for load in self.loads:
+            w, a = load.wrenches(t, self.model, poses, body_twists)
+            if w is not None:
+                w = _checked(w, (nb, 6), "external_wrench", load)
+                wrench = w if wrench is None else wrench + w
+            if a is not None:
+                a = _checked(a, (nb, 6, 6), "added_inertia", load)
+                added = a if added is None else added + a
+        tau = np.zeros(self.model.nv)
+        for dof, law in self.python_torques:
+            tau[dof] += law.function(t, q, dq, base_pose, base_twist)
+        return (np.zeros((0, 6)) if wrench is None else wrench,
+                np.zeros((0, 6, 6)) if added is None else added, tau)
+
+
+def _checked(array, shape, field, load):
+    array = np.asarray(array, dtype=float)
+    if array.shape != shape:
+        raise field_error(StateError, f"{field} of load {type(load).__name__}", array.shape,
+                          f"must have shape {shape}")
+    return array
+
+
+_ACTIVE = threading.local()
+
+
+def activate(python_inputs):
+    """Make ``python_inputs`` the Python side of the compiled right-hand side in this thread."""
+    _ACTIVE.inputs = python_inputs
+
+
+def _python_motion_values(t):
+    return _ACTIVE.inputs.motion_values(t)
+
+
+def _python_forces(t, poses, body_twists, base_pose, base_twist, q, dq):
+    return _ACTIVE.inputs.forces(t, poses, body_twists, base_pose, base_twist, q, dq)
+
+
+@numba.njit(cache=True)
+def _call_python_motions(t):
+    with numba.objmode(values="float64[:, :]"):
+        values = _python_motion_values(t)
+    return values
+
+
+@numba.njit(cache=True)
+def _call_python_forces(t, poses, twists, base_pose, base_twist, q, dq):
+    with numba.objmode(wrench="float64[:, :]", added="float64[:, :, :]", extra="float64[:]"):
+        wrench, added, extra = _python_forces(t, poses, twists, base_pose, base_twist, q, dq)
+    return wrench, added, extra
+
+
+@numba.njit(cache=True, inline="always")
+def tree_motion(kinematics, base_pose, base_twist, q, dq):
+    """Poses (nb, 4, 4) and spatial twists (nb, 6, world frame) of every body."""
+    return tree_kinematics(*kinematics, base_pose, base_twist, q, dq)[:2]
+
+
+@numba.njit(cache=True)
+def joint_inputs(system, t, q, dq):
+    """Joint state with imposed coordinates from their laws, imposed accelerations, torques."""
+    laws = system.laws
+    python_values = _call_python_motions(t) if system.python_laws > 0 else np.empty((0, 3))
+    values = np.empty((laws.law_kind.shape[0], 3))
+    time_law_values(laws, python_values, t, values)
+    q_eff, dq_eff = q.copy(), dq.copy()
+    ddq_imposed = np.empty(system.nv)
+    apply_motions(laws, values, q_eff, dq_eff, ddq_imposed)
+    tau = np.zeros(system.nv)
+    torque_law_values(laws, values, q_eff, dq_eff, tau)
+    return q_eff, dq_eff, ddq_imposed, tau
+
+
+@numba.njit(cache=True, inline="always")
+def _body_twists(poses, V):
+    twists = np.empty_like(V)
+    for j in range(V.shape[0]):
+        Ad_inv_twist_into(poses[j], V[j], twists[j])
+    return twists
+
+
+@numba.njit(cache=True, inline="always")
+def _loads(system, t, base_pose, base_twist, q, dq, tau):
+    """External wrenches and added inertias of the Python loads; adds Python torques to tau."""
+    if not system.python_forces:
+        return np.zeros((0, 6)), np.zeros((0, 6, 6))
+    poses, V = tree_motion(system.kinematics, base_pose, base_twist, q, dq)
+    wrench, added, extra = _call_python_forces(t, poses, _body_twists(poses, V), base_pose,
+                                               base_twist, q, dq)
+    tau += extra
+    return wrench, added
+
+
+@numba.njit(cache=True, inline="always")
+def evaluate(system, t, base_pose, base_twist, q, dq):
+    """All outputs of the mixed dynamics at one state, laws and loads applied.
+
+    Returns ``q, dq`` (imposed coordinates from their laws) and the outputs of
+    :func:`~softloco.dynamics.kernels.mixed_dynamics_kernel`: base acceleration (6,), ddq (nv,),
+    actuation torques (nv,), interbody wrenches (nb, 6), body accelerations (nb, 6), poses.
+    """
+    q_eff, dq_eff, ddq_imposed, tau = joint_inputs(system, t, q, dq)
+    wrench, added = _loads(system, t, base_pose, base_twist, q_eff, dq_eff, tau)
+    base_acc, ddq, tau_out, body_wrench, body_acc, poses = mixed_dynamics_kernel(
+        *system.kernel, base_pose, base_twist, q_eff, dq_eff, system.imposed, ddq_imposed, tau,
+        system.fixed_base, np.zeros(6), wrench, added)
+    return q_eff, dq_eff, base_acc, ddq, tau_out, body_wrench, body_acc, poses
+
+
+@numba.njit(cache=True)
+def chart_pose(anchor, theta):
+    """Base pose ``anchor @ exp(theta^)`` (4, 4) of the local chart coordinates theta (6,)."""
+    pose = np.empty((4, 4))
+    compose_into(anchor, exp_se3(theta), pose)
+    return pose
+
+
+@numba.njit(cache=True)
+def derivative(system, t, anchor, y, out):
+    """Write dy/dt (n,) at time t (s) of the state y (n,) in the chart of ``anchor`` into out."""
+    nq = system.nq
+    theta, twist = y[0:6], y[6:12]
+    pose = chart_pose(anchor, theta)
+    q_eff, dq_eff, base_acc, ddq, _, _, _, _ = evaluate(
+        system, t, pose, twist, y[Q_START:Q_START + nq], y[Q_START + nq:])
+    out[0:6] = tangent_se3_inv(theta) @ twist
+    out[6:12] = base_acc
+    out[Q_START:Q_START + nq] = dq_eff
+    out[Q_START + nq:] = ddq
+
+
+@numba.njit(cache=True)
+def energies(system, base_pose, base_twist, q, dq):
+    """Spatial momentum (6,) world frame, kinetic, gravitational and elastic energy (J).
+
+    Elastic energy is that of the joints' passive springs, ``1/2 q^T K q`` (model stiffness).
+    """
+    poses, V = tree_motion(system.kinematics, base_pose, base_twist, q, dq)
+    momentum, _, kinetic, potential = _invariants(poses, V, *system.inertia)
+    joint_dof, v_start, stiffness = system.springs
+    elastic = 0.0
+    for j in range(joint_dof.shape[0]):
+        s = v_start[j]
+        for a in range(joint_dof[j]):
+            for b in range(joint_dof[j]):
+                elastic += 0.5 * q[s + a] * stiffness[s + a, b] * q[s + b]
+    return momentum, kinetic, potential, elastic
