@@ -6,8 +6,9 @@ inertias), each size times, in the same run and after warm-up (Numba compilation
 * ``pin``: ``pin.aba(model, data, q, v, tau)`` (Pinocchio's default LOCAL convention);
 * ``softloco``: the public ``softloco.forward_dynamics(model, state, joint_torque=tau)``,
   i.e. input checks, the result dataclass and the compiled kernel;
-* ``kernel``: ``softloco.dynamics.kernels.mixed_dynamics_kernel(...)`` alone, called with arrays
-  prepared once, as an integrator would call it.
+* ``kernel``: ``softloco.dynamics.kernels.acceleration_kernel(...)`` alone (the accelerations
+  of ``mixed_dynamics_kernel`` as one array), called with arrays prepared once, as an integrator
+  calls it.
 
 Each time is the best over ``--repeat`` ``timeit`` rounds of a loop long enough to last about
 ``--min-time`` seconds, divided by the loop length; the three calls are interleaved round by
@@ -32,7 +33,7 @@ import numpy as np
 
 import softloco
 import softloco.dynamics.mixed as mixed_module
-from softloco.dynamics.kernels import mixed_dynamics_kernel
+from softloco.dynamics.kernels import acceleration_kernel, mixed_dynamics_kernel
 
 try:
     import pinocchio as pin
@@ -175,14 +176,14 @@ def run_case(n, topology, repeat, min_time):
         return softloco.forward_dynamics(model, state, joint_torque=tau)
 
     def kernel():
-        return mixed_dynamics_kernel(*args)
+        return acceleration_kernel(*args)
 
     result = public()                          # warm-up (compilation on the very first call)
     kernel_result = kernel()
     row = {"n": n, "topology": topology}
     # the kernel called directly returns exactly what the public call wraps
-    if not (np.array_equal(kernel_result[0], result.base_acceleration)
-            and np.array_equal(kernel_result[1], result.joint_acceleration)):
+    if not (np.array_equal(kernel_result[:6], result.base_acceleration)
+            and np.array_equal(kernel_result[6:], result.joint_acceleration)):
         raise SystemExit(f"kernel and forward_dynamics disagree ({topology}, {n} bodies)")
     if pm is not None:
         data = pm.createData()

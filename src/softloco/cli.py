@@ -12,14 +12,15 @@ def _demo(args):
     from softloco.scenarios.floating_chain import run
 
     start = time.perf_counter()
-    model, times, records = run(duration=args.duration, dt=args.dt)
+    model, trajectory = run(duration=args.duration, dt=args.dt)
     elapsed = time.perf_counter() - start
-    momentum = np.array([r.spatial_momentum for r in records])
-    energy = np.array([r.kinetic_energy for r in records])
+    times, momentum = trajectory.time, trajectory.spatial_momentum
+    energy = trajectory.kinetic_energy
     drift = np.abs(momentum - momentum[0]).max(axis=0)
     scale = np.abs(momentum[0]).max()
-    print(f"floating chain: {model.nb} bodies, {model.nv} joints, {len(times) - 1} RK4 steps "
-          f"of {args.dt:g} s in {elapsed:.2f} s")
+    stats = trajectory.statistics
+    print(f"floating chain: {model.nb} bodies, {model.nv} joints, {stats.steps} RK4 steps "
+          f"of {args.dt:g} s in {elapsed:.2f} s (integration {stats.wall_time:.3f} s)")
     print(f"  spatial momentum drift (max |h(t) - h(0)| / max |h(0)|): {drift.max() / scale:.3e}")
     print(f"  kinetic energy drift (max |E(t) - E(0)| / E(0)):          "
           f"{np.abs(energy - energy[0]).max() / energy[0]:.3e}")

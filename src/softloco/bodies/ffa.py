@@ -5,8 +5,8 @@ The generalized Newton-Euler model (eq. 17) is integrated at run time by Gauss q
 ``inertia_points`` sections with the exact kinematics of :mod:`softloco.dynamics.modal`; the
 modal stiffness and damping are constant:
 ``K = int B^T K_s B dX`` and ``D = int B^T C_s B dX`` with the linear strain of the modes
-``B(X) = [Phi_d' + e1^ Phi_r; Phi_r']`` (6, ne) and the section stiffness K_s and viscous
-constants C_s of the beam.
+``B(X) = [Phi_d' + e1^ Phi_r; Phi_r']`` (6, ne) restricted to the beam's free strain components,
+and the section stiffness K_s and viscous constants C_s of the beam.
 """
 
 from dataclasses import dataclass
@@ -85,8 +85,11 @@ def compile_modal_body(beam, discretization):
     basis = discretization.basis.check(beam.length)
     X, w = gauss_legendre(0.0, beam.length, discretization.inertia_points)
     Phi_d, Phi_r, dPhi_d, dPhi_r = basis.evaluate(X)
-    B = modal_strain_matrix(Phi_d, Phi_r, dPhi_d, dPhi_r)
-    K_s, C_s = beam.section_stiffness(X), beam.section_damping(X)
+    # only the free strain components store energy: the constrained ones (e.g. shear of a
+    # Kirchhoff beam) are the modes' kinematic assumption, not springs of stiffness GA
+    B = modal_strain_matrix(Phi_d, Phi_r, dPhi_d, dPhi_r)[:, beam.free_strains]
+    K_s = beam.section_stiffness(X)[:, beam.free_strains]
+    C_s = beam.section_damping(X)[:, beam.free_strains]
     stiffness = np.einsum("n,nak,na,nal->kl", w, B, K_s, B)
     damping = np.einsum("n,nak,na,nal->kl", w, B, C_s, B)
     tip_d, tip_r, _, _ = basis.evaluate(np.array([beam.length]))

@@ -10,8 +10,9 @@ bend, twist, stretch and shear it, with no small-angle approximation.
 
 Second-order placement (REFERENCE.md section 4): node k stands for the strain of
 ``[X_k - h/2, X_k + h/2]`` (``L_k = h``) except the root node at a clamp, which stands for
-``[0, h/2]`` (``L_0 = h/2``, i.e. twice the stiffness). A free end (no joint) carries no strain
-over its last half segment, which is exact where the internal wrench vanishes there. A rigid
+``[0, h/2]`` (``L_0 = h/2``, i.e. twice the stiffness). A free end (no joint) carries no elastic strain
+over its last half segment, which is exact where the internal wrench vanishes there; its rest
+deformation (pre-curved beams) is applied by :func:`beam_shape` to the tip frame. A rigid
 body welded to the tip gets a tip strain joint at ``X = l`` standing for ``[l - h/2, l]``.
 
 Joint coordinates are strain deviations ``q = (xi - xi_rest)`` averaged over the node's
@@ -124,7 +125,9 @@ class BeamLayout:
     def segment_of(self, X):
         """Index of the segment holding abscissa X and the offset X - X_k along its axis."""
         X = np.asarray(X, dtype=float)
-        k = np.clip((X / self.h).astype(int), 0, len(self.segment_bodies) - 1)
+        # a node X_k = k h belongs to segment k even when X / h rounds to just below k
+        k = np.floor(X / self.h + 1e-9).astype(int)
+        k = np.clip(k, 0, len(self.segment_bodies) - 1)
         return k, X - k * self.h
 
     def material_points(self):

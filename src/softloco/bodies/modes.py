@@ -185,7 +185,15 @@ def NumericalModes(beam, count, segments=100):
 
 def _nodal_motion(model, modes, step=1e-7):
     """Section displacements and rotations (m, 3, ne) at the nodes and the tip for unit modal
-    amplitudes (central differences of the beam shape along each mode)."""
+    amplitudes (central differences of the beam shape along each mode).
+
+    Displacements are those of the polygon's vertices. Segment k's orientation is the section
+    rotation at its midpoint ``X_k + h/2`` (the root joint stands for [0, h/2], joint k for
+    [X_k - h/2, X_k + h/2]); the rotations at the nodes are interpolated from those midpoint
+    values, with zero at the clamp and the last segment's value at the free tip.
+    """
+    from scipy.interpolate import CubicSpline
+
     from softloco.bodies.readout import beam_shape
     from softloco.spatial.lie import log_so3
     from softloco.state import State
@@ -194,12 +202,18 @@ def _nodal_motion(model, modes, step=1e-7):
         return beam_shape(model, State(np.eye(4), np.zeros(6), q, np.zeros(model.nv)), "beam")
 
     rest = shape(np.zeros(model.nv))
+    h = model.beams["beam"].h
+    segments = rest.X.size - 1
+    X_rotation = np.concatenate(([0.0], (np.arange(segments) + 0.5) * h, [rest.X[-1]]))
     displacement = np.empty((rest.X.size, 3, modes.shape[1]))
     rotation = np.empty_like(displacement)
     for k in range(modes.shape[1]):
         plus, minus = shape(step * modes[:, k]), shape(-step * modes[:, k])
         displacement[:, :, k] = (plus.positions - minus.positions) / (2 * step)
-        for n in range(rest.X.size):
-            relative = minus.frames[n, :3, :3].T @ plus.frames[n, :3, :3]
-            rotation[n, :, k] = minus.frames[n, :3, :3] @ log_so3(relative) / (2 * step)
+        segment_rotation = np.array([
+            minus.frames[n, :3, :3] @ log_so3(minus.frames[n, :3, :3].T @ plus.frames[n, :3, :3])
+            for n in range(segments)
+        ]) / (2 * step)
+        samples = np.vstack((np.zeros(3), segment_rotation, segment_rotation[-1]))
+        rotation[:, :, k] = CubicSpline(X_rotation, samples, axis=0)(rest.X)
     return rest.X, displacement, rotation

@@ -8,6 +8,7 @@ import numpy as np
 from softloco.bodies.beam import STRAIGHT
 from softloco.dynamics.kinematics import forward_kinematics
 from softloco.errors import ModelError, field_error
+from softloco.spatial.lie import exp_se3
 
 
 def _layout(model, beam):
@@ -43,7 +44,22 @@ def beam_shape(model, state, beam, X=None):
     k, offset = layout.segment_of(X)
     frames = poses[bodies[k]].copy()
     frames[:, :3, 3] += frames[:, :3, 0] * offset[:, None]
+    if not layout.joint_abscissae or layout.joint_abscissae[-1] < layout.beam.length:
+        # a free tip has no joint: its last half segment keeps the rest strain of [l - h/2, l]
+        tip = np.isclose(X, layout.beam.length, rtol=0.0, atol=1e-12 * layout.beam.length)
+        frames[tip] = frames[tip] @ exp_se3(_free_tip_rest_twist(layout))
     return BeamShape(X, frames[:, :3, 3].copy(), frames)
+
+
+def _free_tip_rest_twist(layout):
+    """``int_{l - h/2}^{l} (xi_rest - xi0) dX`` (6,): the rest deformation of a free tip's last
+    half segment, which no joint carries."""
+    from softloco.bodies.gea import gauss_legendre
+
+    beam = layout.beam
+    X, w = gauss_legendre(beam.length - 0.5 * layout.h, beam.length,
+                          layout.discretization.inertia_points)
+    return w @ (beam.rest_strain_at(X) - STRAIGHT)
 
 
 def _strain_joints(model, layout):

@@ -26,6 +26,7 @@ import math
 import numba
 import numpy as np
 
+from softloco.dynamics.modal import modal_terms, modal_tip_motions
 from softloco.model.joints import JOINT_EXPONENTIAL, JOINT_PRISMATIC, JOINT_REVOLUTE
 from softloco.spatial.action import (
     Ad_inv_transpose_wrench_into,
@@ -39,7 +40,6 @@ from softloco.spatial.action import (
     matvec6_into,
     rigid_inertia_in_frame_into,
 )
-from softloco.dynamics.modal import modal_terms, modal_tip_motions
 from softloco.spatial.lie import Ad_inv, exp_se3, tangent_se3, tangent_se3_dot
 
 
@@ -58,13 +58,19 @@ def exponential_joint_motions(joint_kind, joint_placement, joint_basis, joint_of
     ``g = placement @ exp((offset + B q)^)``, ``S_local = T(offset + B q) B`` and
     ``nu_local = dT/dt B dq`` (T the right tangent operator of SE(3)); rows of other joints are
     left unset. Computed in a pass of its own so that the revolute and prismatic paths of the
-    hot loop stay free of temporaries. Returns (nb, 4, 4), (nb, 6, 6), (nb, 6) arrays.
+    hot loop stay free of temporaries. Returns (nb, 4, 4), (nb, 6, 6), (nb, 6) arrays, empty
+    when the tree has no exponential joint.
     """
     nb = joint_kind.shape[0]
-    g_rel = np.empty((nb, 4, 4))
-    S_local = np.empty((nb, 6, 6))
-    nu_local = np.empty((nb, 6))
+    rows = 0                     # no allocation for trees without exponential joints
     for j in range(1, nb):
+        if joint_kind[j] == JOINT_EXPONENTIAL:
+            rows = nb
+            break
+    g_rel = np.empty((rows, 4, 4))
+    S_local = np.empty((rows, 6, 6))
+    nu_local = np.empty((rows, 6))
+    for j in range(1, rows):
         if joint_kind[j] != JOINT_EXPONENTIAL:
             continue
         d, s = joint_dof[j], v_start[j]

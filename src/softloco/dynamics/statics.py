@@ -226,12 +226,25 @@ def _mass_matrix(model, q, base_pose, base):
 
 
 def natural_frequencies(model, q=None, base_pose=None, loads=(), base="fixed", count=None):
-    """Undamped natural frequencies (rad/s, ascending) and mode shapes (nv, n) about ``q``."""
+    """Undamped natural frequencies (rad/s, ascending) and mode shapes (nv, n) about ``q``.
+
+    With conservative loads the tangent stiffness is symmetric and the frequencies are real
+    (``sqrt`` of the generalized eigenvalues, negative ones clipped to 0: divergence). A
+    non-conservative load (a follower force) makes it non-symmetric: the eigenproblem is then
+    solved as it is and the frequencies are returned as complex numbers, ``sqrt(lambda)``,
+    sorted by real part; a non-zero imaginary part means flutter or divergence.
+    """
     lin = linearize(model, q, base_pose, loads, base)
-    stiffness = 0.5 * (lin.stiffness + lin.stiffness.T)
-    eigenvalues, modes = scipy.linalg.eigh(stiffness, lin.mass)
-    order = np.argsort(eigenvalues)
-    eigenvalues, modes = eigenvalues[order], modes[:, order]
+    K, M = lin.stiffness, lin.mass
+    asymmetry = np.abs(K - K.T).max()
+    if asymmetry <= 1e-8 * max(np.abs(K).max(), 1e-300):
+        eigenvalues, modes = scipy.linalg.eigh(0.5 * (K + K.T), M)
+        frequencies = np.sqrt(np.clip(eigenvalues, 0.0, None))
+    else:
+        eigenvalues, modes = scipy.linalg.eig(K, M)
+        frequencies = np.sqrt(eigenvalues.astype(complex))
+    order = np.argsort(frequencies.real, kind="stable")
+    frequencies, modes = frequencies[order], modes[:, order]
     if count is not None:
-        eigenvalues, modes = eigenvalues[:count], modes[:, :count]
-    return np.sqrt(np.clip(eigenvalues, 0.0, None)), modes
+        frequencies, modes = frequencies[:count], modes[:, :count]
+    return frequencies, modes

@@ -19,7 +19,7 @@ from softloco.integrate.laws import (
     UserMotion,
     UserTorque,
 )
-from softloco.integrate.simulate import DivergenceError, coordinate_names, simulate
+from softloco.integrate.runner import DivergenceError, coordinate_names, simulate
 from softloco.integrate.trajectory import Statistics, Trajectory
 
 __all__ = [

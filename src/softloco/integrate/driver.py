@@ -436,7 +436,8 @@ def advance(system, settings, tab, carry, work, samples, records, max_steps):
         if bad >= 0:
             _diverge(carry, STATUS_NONFINITE, bad, y_new[bad])
             break
-        t_new = settings.t_end if h >= settings.t_end - t else t + h
+        # the last step ends exactly at t_end (fixed steps: up to the round-off of t + k dt)
+        t_new = settings.t_end if settings.t_end - (t + h) <= 1e-7 * h else t + h
         _write_samples(system, settings, tab, carry, t, h, t_new, K, Z, y_new, dense,
                        value, samples, records)
         # the new point becomes the origin of the next chart

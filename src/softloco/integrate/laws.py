@@ -225,8 +225,7 @@ class UserTorque(TorqueLaw):
 
     ``q, dq`` are the whole (nv,) joint vectors (do not modify them). Speed: like
     :class:`UserMotion`, this runs Python at every right-hand-side evaluation (about 2 us of
-    transition plus the function's own time; a PD law written this way made a 9-body run
-    several times slower than the compiled :class:`PD`, docs/integration.md).
+    transition plus the function's own time, docs/integration.md); prefer :class:`PD`.
     """
 
     function: Any

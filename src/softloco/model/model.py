@@ -4,7 +4,6 @@ import numpy as np
 
 from softloco.errors import ModelError, field_error
 
-
 _GRAVITY = 13  # index of gravity in Model.kernel_arrays
 
 

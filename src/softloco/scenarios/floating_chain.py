@@ -6,8 +6,7 @@ energy too (no damping); what the integrator loses is printed as drift.
 
 import numpy as np
 
-from softloco.dynamics.kinematics import invariants
-from softloco.integrate.fixed_step import simulate_fixed_step
+from softloco.integrate import simulate
 from softloco.model import ModelBuilder, RevoluteJoint, RigidInertia, translation
 from softloco.state import State
 
@@ -31,13 +30,16 @@ def floating_chain_model(links=8, link_length=0.2, link_mass=0.3):
     return b.build()
 
 
-def run(duration=2.0, dt=1e-3, seed=0):
-    """Release the chain with random joint velocities; returns times and invariants per step."""
+def run(duration=2.0, dt=1e-3, seed=0, method="rk4", samples=201):
+    """Release the chain with random joint velocities; returns the model and the Trajectory.
+
+    ``method`` is any of :func:`softloco.simulate`'s; ``dt`` is RK4's step (for the adaptive
+    methods, the tolerances are rtol = 1e-8, atol = 1e-10).
+    """
     model = floating_chain_model()
     rng = np.random.default_rng(seed)
     state = State(np.eye(4), rng.normal(0.0, 0.5, 6), rng.normal(0.0, 0.5, model.nq),
                   rng.normal(0.0, 2.0, model.nv))
-    times, records = simulate_fixed_step(
-        model, state, duration, dt, observe=lambda t, s: invariants(model, s)
-    )
-    return model, times, records
+    trajectory = simulate(model, state, duration, method=method, dt=dt if method == "rk4" else None,
+                          rtol=1e-8, atol=1e-10, samples=samples)
+    return model, trajectory
