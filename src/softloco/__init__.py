@@ -6,6 +6,7 @@ the locomotion acceleration, the accelerations of torque-driven joints and the t
 motion-driven joints.
 """
 
+from softloco import _numba_cache  # noqa: F401  (first: clears a stale Numba cache)
 from softloco.dynamics import (
     DynamicsResult,
     Invariants,

@@ -1,0 +1,42 @@
+"""Keep Numba's on-disk cache consistent with softloco's sources.
+
+Numba keys a cached function on the modification stamp of the file that defines it, not on the
+functions it calls: after an edit of ``dynamics/kernels.py``, a cached integrator loop that
+inlined the old kernel would still load. At import, softloco hashes its own sources and, when
+the hash changed since the cache was written, deletes the package's cache files so that every
+kernel is recompiled from the current code.
+"""
+
+import hashlib
+from pathlib import Path
+
+_ROOT = Path(__file__).resolve().parent
+_STAMP = _ROOT / "__pycache__" / "softloco-numba-sources.sha256"
+
+
+def sources_digest():
+    """SHA-256 of every Python source file of the package (paths and contents)."""
+    digest = hashlib.sha256()
+    for path in sorted(_ROOT.rglob("*.py")):
+        digest.update(str(path.relative_to(_ROOT)).encode())
+        digest.update(path.read_bytes())
+    return digest.hexdigest()
+
+
+def refresh():
+    """Delete stale Numba cache files of the package (best effort: a read-only install keeps
+    its cache, which was then written by the same sources)."""
+    try:
+        current = sources_digest()
+        if _STAMP.exists() and _STAMP.read_text() == current:
+            return
+        for pattern in ("*.nbi", "*.nbc"):
+            for path in _ROOT.rglob(f"__pycache__/{pattern}"):
+                path.unlink(missing_ok=True)
+        _STAMP.parent.mkdir(exist_ok=True)
+        _STAMP.write_text(current)
+    except OSError:
+        pass
+
+
+refresh()
