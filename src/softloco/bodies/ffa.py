@@ -92,6 +92,11 @@ def compile_modal_body(beam, discretization):
     C_s = beam.section_damping(X)[:, beam.free_strains]
     stiffness = np.einsum("n,nak,na,nal->kl", w, B, K_s, B)
     damping = np.einsum("n,nak,na,nal->kl", w, B, C_s, B)
+    diagonal = np.diag(stiffness)
+    for k in np.flatnonzero(diagonal <= 1e-12 * max(diagonal.max(), 1e-300)):
+        raise field_error(ModelError, "basis", basis.names[k],
+                          "mode deforms only strain components the beam constrains "
+                          f"(free strains {beam.free_strains.tolist()}): it would have no stiffness")
     tip_d, tip_r, _, _ = basis.evaluate(np.array([beam.length]))
     return ModalBody(
         scalars=np.column_stack((X, w)),

@@ -43,6 +43,14 @@ class ModalBasis:
         """Raise :class:`ModelError` unless the basis is non-empty and clamped at X = 0."""
         if self.count == 0:
             raise field_error(ModelError, "basis", self.names, "must hold at least one mode")
+        span = getattr(self, "span", None)
+        if span is not None and (span[0] > 1e-12 * length or span[1] < (1 - 1e-9) * length):
+            raise field_error(ModelError, "basis", f"X in [{span[0]:.6g}, {span[1]:.6g}]",
+                              f"the table must cover the beam's span [0, {length:.6g}] m")
+        own = getattr(self, "length", None)
+        if own is not None and abs(own - length) > 1e-9 * length:
+            raise field_error(ModelError, "basis", f"length {own:.6g} m",
+                              f"must be built for the beam's length {length:.6g} m")
         d, r, _, _ = self.evaluate(np.array([0.0, 0.5 * length, length]))
         scale = max(np.abs(d).max(), np.abs(r).max() * length, 1e-300)
         at_root = max(np.abs(d[0]).max(), np.abs(r[0]).max() * length)
@@ -146,6 +154,12 @@ class TabulatedModes(ModalBasis):
         if X.ndim != 1 or Phi_d.shape != Phi_r.shape or Phi_d.shape[:2] != (X.size, 3):
             raise field_error(ModelError, "Phi_d", Phi_d.shape,
                               "tabulated modes need shapes (m, 3, ne) matching X (m,)")
+        if X.size < 2 or not np.all(np.isfinite(X)) or np.any(np.diff(X) <= 0):
+            raise field_error(ModelError, "X", X.tolist()[:8], "must be finite and increasing")
+        for name, table in (("Phi_d", Phi_d), ("Phi_r", Phi_r)):
+            if not np.all(np.isfinite(table)):
+                raise field_error(ModelError, name, "non-finite entries", "must be finite")
+        self.span = (float(X[0]), float(X[-1]))
         self._d = CubicSpline(X, Phi_d, axis=0)
         self._r = CubicSpline(X, Phi_r, axis=0)
         count = Phi_d.shape[2]

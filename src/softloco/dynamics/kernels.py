@@ -269,10 +269,12 @@ def _spd_inverse(D, d, out, work):
 
 
 @numba.njit(cache=True)
-def _modal_body_terms(modal, gravity, poses, V, q, dq, IA, pA):
+def _modal_body_terms(modal, gravity, poses, V, q, dq, modal_force, IA, pA):
     """World-frame generalized terms of every modal body (eq. 17): overwrites IA[j] and pA[j]
     with ``Ad^-T M Ad^-1`` and ``-Ad^-T F``; returns Mc (nb, NE, 6) = Mc Ad^-1, m (nb, NE, NE)
-    and e (nb, NE) = -Q, the modal rows of the body's articulated quantities."""
+    and e (nb, NE) = -(Q + modal force), the modal rows of the body's articulated quantities.
+    ``modal_force`` (nv,) holds, at the modal coordinates, generalized forces applied to the
+    modes (the ``tau_imposed`` entries there)."""
     (modal_index, _, _, modal_point_scalars, modal_point_inertia, modal_point_shapes,
      modal_stiffness, modal_damping) = modal
     nb = modal_index.shape[0]
@@ -296,7 +298,7 @@ def _modal_body_terms(modal, gravity, poses, V, q, dq, IA, pA):
         Ad_inv_transpose_wrench_into(poses[j], -F, pA[j])
         Mc_w[j, :ne] = Mc @ Ad_inv(poses[j])
         m_A[j, :ne, :ne] = m
-        e_A[j, :ne] = -Q
+        e_A[j, :ne] = -(Q + modal_force[start:start + ne])
     return Mc_w, m_A, e_A
 
 
@@ -327,7 +329,8 @@ def mixed_dynamics_kernel(
     q, dq : (nv,)              joint (and modal) coordinates and velocities.
     imposed : (nv,) bool       bo(j): True where the acceleration is imposed (never modal).
     ddq_imposed : (nv,)        imposed accelerations (read where ``imposed``).
-    tau_imposed : (nv,)        imposed actuation torques (read where not ``imposed``).
+    tau_imposed : (nv,)        imposed actuation torques (read where not ``imposed``); at modal
+                               coordinates, generalized forces on the modes.
     base_imposed : bool        True: the reference body's acceleration is imposed (a moving
                                clamp); False: it is computed (free-floating, eq. 22).
     base_acceleration_imposed : (6,) d eta_0/dt, body frame (read if ``base_imposed``).
@@ -365,7 +368,7 @@ def mixed_dynamics_kernel(
             pA[j, r] = -pA[j, r] - (IA[j, r, 0] * gravity[0] + IA[j, r, 1] * gravity[1]
                                     + IA[j, r, 2] * gravity[2])
     if modal is not None:
-        Mc, m_A, e_A = _modal_body_terms(modal, gravity, poses, V, q, dq, IA, pA)
+        Mc, m_A, e_A = _modal_body_terms(modal, gravity, poses, V, q, dq, tau_imposed, IA, pA)
     for j in range(nb):
         if external_wrench.shape[0] > 0:
             Ad_inv_transpose_wrench_into(poses[j], external_wrench[j], wrench)
@@ -517,7 +520,7 @@ def mixed_dynamics_kernel(
         if modal is not None:
             if modal[0][j, 0] > 0:
                 _modal_accelerations(modal[0][j, 0], modal[0][j, 1], A[j], Mc[j], e_A[j],
-                                     m_inv[j], S_tip[j], c_tip[j], ddq, tau, A_distal[j])
+                                     m_inv[j], S_tip[j], c_tip[j], ddq, A_distal[j])
     return body_acceleration[0].copy(), ddq, tau, body_wrench, body_acceleration, poses
 
 
@@ -543,11 +546,10 @@ def _accumulate_on_tip(ne, Ia, pa, S_tip, c_tip, IA, pA, Mc, m, e):
 
 
 @numba.njit(cache=True, inline="always")
-def _modal_accelerations(ne, start, A, Mc, e, m_inv, S_tip, c_tip, ddq, tau, A_distal):
+def _modal_accelerations(ne, start, A, Mc, e, m_inv, S_tip, c_tip, ddq, A_distal):
     """Modal accelerations (eq. 73) and the tip acceleration children see."""
     r_ddot = -(m_inv[:ne, :ne] @ (Mc[:ne] @ A + e[:ne]))
     ddq[start:start + ne] = r_ddot
-    tau[start:start + ne] = 0.0
     A_distal += S_tip[:, :ne] @ r_ddot + c_tip
 
 

@@ -87,7 +87,8 @@ def mixed_dynamics(model, state, imposed=None, joint_acceleration=None, joint_to
         Imposed joint accelerations (read where ``imposed``); zero by default.
     joint_torque : (nv,) array, optional
         Imposed actuation torques (read where not ``imposed``); zero by default. Passive
-        spring-dampers of the joints (a beam's rheology) act in addition.
+        spring-dampers of the joints (a beam's rheology) act in addition. At the modal
+        coordinates of floating-frame bodies: generalized forces applied to the modes.
     external_wrench : (nb, 6) array, optional
         External wrench on each body, body frame, about the body origin, ``[N; N m]``.
         Gravity is added from ``model.gravity``; do not include it here.

@@ -182,12 +182,16 @@ def linearize(model, q=None, base_pose=None, loads=(), base="fixed", step=1e-6):
 
     ``base='fixed'`` clamps the reference body; ``base='free'`` condenses it out (a free-floating
     system with zero momentum: the mass matrix is the Schur complement of the base block).
+    Models with floating-frame bodies are linearized from their forward dynamics, which is exact
+    about an equilibrium (where the accelerations vanish).
     """
     nv = model.nv
     q = np.zeros(nv) if q is None else as_float_array(q, (nv,), "q")
     base_pose = np.eye(4) if base_pose is None else as_rigid_transform(base_pose, "base_pose")
     if base not in ("fixed", "free"):
         raise field_error(StateError, "base", base, "must be 'fixed' or 'free'")
+    if model.modal_bodies:
+        return _modal_linearization(model, q, base_pose, loads, base, step)
     mass = _mass_matrix(model, q, base_pose, base)
     stiffness, damping = np.empty((nv, nv)), np.empty((nv, nv))
     for k in range(nv):
@@ -197,6 +201,38 @@ def linearize(model, q=None, base_pose=None, loads=(), base="fixed", step=1e-6):
                            - holding_torque(model, q - e, base_pose=base_pose, loads=loads)) / (2 * step)
         damping[:, k] = (holding_torque(model, q, e, base_pose=base_pose, loads=loads)
                          - holding_torque(model, q, -e, base_pose=base_pose, loads=loads)) / (2 * step)
+    return Linearization(mass, damping, stiffness)
+
+
+def _modal_linearization(model, q, base_pose, loads, base, step):
+    """Linearization of a model with modal bodies from its forward dynamics, the base clamped
+    (``base='fixed'``) or free: modal coordinates cannot be imposed, so instead of holding
+    torques we use ``M ddq + b(q, dq) = tau``: ``M^-1`` has the columns ``ddq(tau = e_k) -
+    ddq(0)``, and at an equilibrium ``K = -M d ddq/dq`` and ``C = -M d ddq/d dq``."""
+    nv = model.nv
+    wrench, added = _load_wrench(model, 0.0, base_pose, q, np.zeros(nv), loads)
+    free = np.zeros(nv, dtype=np.bool_)
+
+    def accelerations(q_, dq_, tau):
+        base_acc, ddq, _, _, _, _ = mixed_dynamics_kernel(
+            *model.kernel_arrays, base_pose, np.zeros(6), q_, dq_, free, np.zeros(nv), tau,
+            base == "fixed", np.zeros(6), wrench, added,
+        )
+        return ddq
+
+    zero = np.zeros(nv)
+    bias = accelerations(q, zero, zero)
+    mass = np.linalg.inv(np.column_stack([accelerations(q, zero, unit) - bias
+                                          for unit in np.eye(nv)]))
+    mass = 0.5 * (mass + mass.T)
+    stiffness, damping = np.empty((nv, nv)), np.empty((nv, nv))
+    for k in range(nv):
+        e = np.zeros(nv)
+        e[k] = step
+        stiffness[:, k] = -mass @ (accelerations(q + e, zero, zero)
+                                   - accelerations(q - e, zero, zero)) / (2 * step)
+        damping[:, k] = -mass @ (accelerations(q, e, zero)
+                                 - accelerations(q, -e, zero)) / (2 * step)
     return Linearization(mass, damping, stiffness)
 
 
