@@ -1,7 +1,14 @@
 """Soft bodies: Cosserat beams, their cross-sections and discretizations, and beam readouts."""
 
 from softloco.bodies.beam import STRAIN_NAMES, STRAIN_PRESETS, Beam
+from softloco.bodies.ffa import FloatingFrame
 from softloco.bodies.gea import BeamLayout, GeometricallyExact
+from softloco.bodies.modes import (
+    CantileverModes,
+    NumericalModes,
+    RitzPolynomials,
+    TabulatedModes,
+)
 from softloco.bodies.readout import (
     BeamShape,
     beam_shape,
@@ -12,7 +19,8 @@ from softloco.bodies.readout import (
 from softloco.bodies.sections import CircularSection, EllipticSection
 
 __all__ = [
-    "STRAIN_NAMES", "STRAIN_PRESETS", "Beam", "BeamLayout", "BeamShape", "CircularSection",
-    "EllipticSection", "GeometricallyExact", "beam_shape", "beam_strains", "elastic_energy",
+    "STRAIN_NAMES", "STRAIN_PRESETS", "Beam", "BeamLayout", "BeamShape", "CantileverModes",
+    "CircularSection", "EllipticSection", "FloatingFrame", "GeometricallyExact", "NumericalModes",
+    "RitzPolynomials", "TabulatedModes", "beam_shape", "beam_strains", "elastic_energy",
     "internal_wrench",
 ]
