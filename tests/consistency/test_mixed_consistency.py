@@ -204,3 +204,24 @@ def test_imposed_base_acceleration_is_consistent_with_free_floating(seed):
     pushed = softloco.forward_dynamics(model, state, joint_torque=tau, external_wrench=wrench)
     assert _relative(pushed.base_acceleration, imposed) < 1e-10
     assert _relative(pushed.joint_acceleration, driven.joint_acceleration) < 1e-10
+
+
+@pytest.mark.parametrize("seed", SEEDS[:4])
+def test_dynamics_does_not_depend_on_the_distance_to_the_world_origin(seed):
+    """Uniform gravity and body-frame loads make the dynamics translation invariant; far from
+    the origin the results must not lose digits (a world-origin formulation loses ~|p|^2)."""
+    rng = np.random.default_rng(700 + seed)
+    model = random_tree(rng, 12)
+    state = random_state(rng, model)
+    tau = rng.normal(size=model.nv)
+    wrench = rng.normal(size=(model.nb, 6))
+    near = softloco.forward_dynamics(model, state, joint_torque=tau, external_wrench=wrench)
+    far_pose = state.base_pose.copy()
+    far_pose[:3, 3] += (1000.0, -2000.0, 500.0)
+    far_state = softloco.State(far_pose, state.base_twist, state.q, state.dq)
+    far = softloco.forward_dynamics(model, far_state, joint_torque=tau, external_wrench=wrench)
+    assert _relative(far.joint_acceleration, near.joint_acceleration) < 1e-12
+    assert _relative(far.base_acceleration, near.base_acceleration) < 1e-12
+    assert _relative(far.body_wrench, near.body_wrench) < 1e-12
+    assert np.abs(far.body_pose[:, :3, 3] - near.body_pose[:, :3, 3]
+                  - np.array([1000.0, -2000.0, 500.0])).max() < 1e-9

@@ -350,9 +350,15 @@ def mixed_dynamics_kernel(
     poses : (nb, 4, 4)         g_j.
     """
     nb = parent.shape[0]
+    # The dynamics is invariant under a translation of the world frame (uniform gravity, loads
+    # in body frames), and world-origin quantities such as m p p^T lose digits far from the
+    # origin: compute with the origin at the base and put the translation back in the poses.
+    origin = base_pose[:3, 3].copy()
+    centred_base = base_pose.copy()
+    centred_base[:3, 3] = 0.0
     poses, V, S, c, _, _, S_tip, c_tip = tree_kinematics(
         parent, joint_kind, joint_placement, joint_basis, joint_offset, joint_dof, v_start,
-        modal, base_pose, base_twist, q, dq,
+        modal, centred_base, base_twist, q, dq,
     )
     IA = np.empty((nb, 6, 6))
     pA = np.empty((nb, 6))
@@ -521,6 +527,9 @@ def mixed_dynamics_kernel(
             if modal[0][j, 0] > 0:
                 _modal_accelerations(modal[0][j, 0], modal[0][j, 1], A[j], Mc[j], e_A[j],
                                      m_inv[j], S_tip[j], c_tip[j], ddq, A_distal[j])
+    for j in range(nb):
+        for r in range(3):
+            poses[j, r, 3] += origin[r]
     return body_acceleration[0].copy(), ddq, tau, body_wrench, body_acceleration, poses
 
 
