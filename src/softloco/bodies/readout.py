@@ -11,12 +11,6 @@ from softloco.errors import ModelError, field_error
 from softloco.spatial.lie import exp_se3
 
 
-def _layout(model, beam):
-    if beam not in model.beams:
-        raise field_error(ModelError, "beam", beam, f"not a beam of the model {list(model.beams)}")
-    return model.beams[beam]
-
-
 @dataclass(frozen=True)
 class BeamShape:
     """Centre line and cross-section frames at abscissae ``X`` (n,): ``positions`` (n, 3) and
@@ -33,7 +27,7 @@ def beam_shape(model, state, beam, X=None):
     Each segment is rigid and straight, so the frame at X in segment k is
     ``g_k @ translation((X - X_k) e1)``.
     """
-    layout = _layout(model, beam)
+    layout = model.beam_layout(beam)
     n = len(layout.segment_bodies)
     X = np.append(np.arange(n) * layout.h, layout.beam.length) if X is None else np.atleast_1d(
         np.asarray(X, dtype=float))
@@ -73,24 +67,15 @@ def beam_strains(model, state, beam):
 
     ``xi = xi0 + (offset + L E q) / L``: the mean strain over the interval each node stands for.
     """
-    layout = _layout(model, beam)
+    layout = model.beam_layout(beam)
     slices, lengths, abscissae = _strain_joints(model, layout)
     strains = np.empty((len(slices), 6))
     for k, (sl, length) in enumerate(zip(slices, lengths, strict=True)):
-        j = model.body_index(_child_body(model, layout, k))
+        j = model.body_of_joint(layout.joint_names[k])
         d = model.joint_dof[j]
         twist = model.joint_offset[j] + model.joint_basis[j, :, :d] @ state.q[sl]
         strains[k] = STRAIGHT + twist / length
     return abscissae, strains
-
-
-def _child_body(model, layout, k):
-    """Name of the body whose joint is the beam's k-th strain joint."""
-    name = layout.joint_names[k]
-    for j in range(1, model.nb):
-        if model.joint_name_of_body(j) == name:
-            return model.body_names[j]
-    raise field_error(ModelError, "joint", name, "not in the model")
 
 
 def internal_wrench(model, result, beam):
@@ -100,8 +85,8 @@ def internal_wrench(model, result, beam):
     ``Lambda = K (xi - xi_rest)`` for an elastic beam at rest): minus the wrench the proximal
     segment transmits through the joint (``result.body_wrench``, a :class:`DynamicsResult`).
     """
-    layout = _layout(model, beam)
-    bodies = [model.body_index(_child_body(model, layout, k)) for k in range(len(layout.joint_names))]
+    layout = model.beam_layout(beam)
+    bodies = [model.body_of_joint(name) for name in layout.joint_names]
     return -result.body_wrench[bodies]
 
 

@@ -45,10 +45,11 @@ def _vector_or_zero(value, n, field):
     return np.zeros(n) if value is None else as_float_array(value, (n,), field, copy=False)
 
 
-_NO_WRENCH = np.zeros((0, 6))
-_NO_INERTIA = np.zeros((0, 6, 6))
-_NO_WRENCH.setflags(write=False)
-_NO_INERTIA.setflags(write=False)
+#: the empty arrays the kernels read as "no external wrench" and "no added inertia"
+NO_WRENCH = np.zeros((0, 6))
+NO_INERTIA = np.zeros((0, 6, 6))
+NO_WRENCH.setflags(write=False)
+NO_INERTIA.setflags(write=False)
 
 
 def _imposed_mask(model, imposed):
@@ -112,9 +113,9 @@ def mixed_dynamics(model, state, imposed=None, joint_acceleration=None, joint_to
     tau = _vector_or_zero(joint_torque, model.nv, "joint_torque")
     base_imposed = base_acceleration is not None
     base_ddq = _vector_or_zero(base_acceleration, 6, "base_acceleration")
-    wrench = (_NO_WRENCH if external_wrench is None
+    wrench = (NO_WRENCH if external_wrench is None
               else as_float_array(external_wrench, (model.nb, 6), "external_wrench", copy=False))
-    added = (_NO_INERTIA if added_inertia is None
+    added = (NO_INERTIA if added_inertia is None
              else as_float_array(added_inertia, (model.nb, 6, 6), "added_inertia", copy=False))
     return DynamicsResult(*mixed_dynamics_kernel(
         *model.kernel_arrays, state.base_pose, state.base_twist, state.q, state.dq, mask, ddq,

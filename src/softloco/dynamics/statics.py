@@ -12,18 +12,17 @@ import numpy as np
 import scipy.linalg
 
 from softloco.dynamics.kernels import mixed_dynamics_kernel, tree_kinematics
+from softloco.dynamics.mixed import NO_INERTIA, NO_WRENCH
 from softloco.errors import SoftlocoError, StateError, field_error
 from softloco.spatial.action import Ad_inv_twist_into
 from softloco.state import State
 from softloco.validation import as_float_array, as_rigid_transform
 
-_NO_INERTIA = np.zeros((0, 6, 6))
-
 
 def _load_wrench(model, t, base_pose, q, dq, loads):
     """Sum of the loads' external wrenches (nb, 6) and added inertias (or empty arrays)."""
     if not loads:
-        return np.zeros((0, 6)), _NO_INERTIA
+        return NO_WRENCH, NO_INERTIA
     poses, V = tree_kinematics(*model.kinematics_arrays, base_pose, np.zeros(6), q, dq)[:2]
     twists = np.empty((model.nb, 6))
     for j in range(model.nb):
@@ -35,7 +34,7 @@ def _load_wrench(model, t, base_pose, q, dq, loads):
             wrench += w
         if a is not None:
             added = a if added is None else added + a
-    return wrench, _NO_INERTIA if added is None else added
+    return wrench, NO_INERTIA if added is None else added
 
 
 def holding_torque(model, q, dq=None, base_pose=None, loads=(), load_factor=1.0,
@@ -249,7 +248,7 @@ def _mass_matrix(model, q, base_pose, base):
         _, _, tau, wrench, _, _ = mixed_dynamics_kernel(
             *model.kernel_arrays, base_pose, np.zeros(6), q, np.zeros(nv),
             np.ones(nv, dtype=np.bool_), acceleration[6:], np.zeros(nv), True, acceleration[:6],
-            np.zeros((0, 6)), _NO_INERTIA,
+            NO_WRENCH, NO_INERTIA,
         )
         return np.concatenate((wrench[0], tau))
 

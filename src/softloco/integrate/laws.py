@@ -137,6 +137,17 @@ class Tabulated(TimeLaw):
                 "bc_type": self.bc_type, "periodic": self.periodic}
 
 
+def _check_callable(function):
+    if not callable(function):
+        raise field_error(ModelError, "function", function, "must be callable")
+
+
+def _describe_callable(law):
+    """Metadata of a law that wraps a Python callable."""
+    return {"law": type(law).__name__,
+            "function": getattr(law.function, "__qualname__", repr(law.function))}
+
+
 @dataclass(frozen=True, eq=False)
 class UserMotion(TimeLaw):
     """A Python time law: ``function(t) -> (r, r_dot, r_ddot)`` (three floats).
@@ -149,12 +160,10 @@ class UserMotion(TimeLaw):
     function: Any
 
     def __post_init__(self):
-        if not callable(self.function):
-            raise field_error(ModelError, "function", self.function, "must be callable")
+        _check_callable(self.function)
 
     def describe(self):
-        return {"law": "UserMotion", "function": getattr(self.function, "__qualname__",
-                                                         repr(self.function))}
+        return _describe_callable(self)
 
 
 class TorqueLaw:
@@ -231,12 +240,10 @@ class UserTorque(TorqueLaw):
     function: Any
 
     def __post_init__(self):
-        if not callable(self.function):
-            raise field_error(ModelError, "function", self.function, "must be callable")
+        _check_callable(self.function)
 
     def describe(self):
-        return {"law": "UserTorque", "function": getattr(self.function, "__qualname__",
-                                                         repr(self.function))}
+        return _describe_callable(self)
 
 
 def _jsonable(value):

@@ -6,12 +6,6 @@ from softloco.errors import ModelError, field_error
 from softloco.validation import as_float_array
 
 
-def _layout(model, beam):
-    if beam not in model.beams:
-        raise field_error(ModelError, "beam", beam, f"not a beam of the model {list(model.beams)}")
-    return model.beams[beam]
-
-
 def _local_wrench(wrench, rotation, frame):
     """A wrench (6,) given in ``frame`` ('world' axes or 'local' section axes) in local axes."""
     if frame == "local":
@@ -43,7 +37,7 @@ class TipLoad:
         self.frame = _check_frame(frame)
 
     def wrenches(self, t, model, poses, body_twists):
-        layout = _layout(model, self.beam)
+        layout = model.beam_layout(self.beam)
         body = model.body_index(layout.segment_bodies[-1])
         out = np.zeros((model.nb, 6))
         local = _local_wrench(self.wrench, poses[body][:3, :3], self.frame)
@@ -69,7 +63,7 @@ class DistributedLoad:
         self.frame = _check_frame(frame)
 
     def wrenches(self, t, model, poses, body_twists):
-        layout = _layout(model, self.beam)
+        layout = model.beam_layout(self.beam)
         segment, X, weight = layout.material_points()
         density = np.asarray(self.density(X), dtype=float)
         out = np.zeros((model.nb, 6))

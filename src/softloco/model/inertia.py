@@ -5,6 +5,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from softloco.errors import ModelError, field_error
+from softloco.spatial.lie import hat3
 from softloco.validation import as_float_array
 
 
@@ -63,7 +64,7 @@ class RigidInertia:
         mass = matrix[0, 0]
         mc_hat = matrix[3:, :3]
         com = np.array([mc_hat[2, 1], mc_hat[0, 2], mc_hat[1, 0]]) / mass
-        c_hat = _hat(com)
+        c_hat = hat3(com)
         return cls(mass, com, matrix[3:, 3:] + mass * c_hat @ c_hat)
 
     def combined(self, other, placement):
@@ -79,13 +80,9 @@ class RigidInertia:
         )
 
 
-def _hat(w):
-    return np.array([[0.0, -w[2], w[1]], [w[2], 0.0, -w[0]], [-w[1], w[0], 0.0]])
-
-
 def spatial_inertia_matrix(mass, com, rotational_inertia):
     """(6, 6) spatial inertia about the frame origin from mass (kg), com (3,) m, J_c (3, 3) kg m^2."""
-    c_hat = _hat(np.asarray(com, dtype=float))
+    c_hat = hat3(np.asarray(com, dtype=float))
     matrix = np.zeros((6, 6))
     matrix[:3, :3] = mass * np.eye(3)
     matrix[:3, 3:] = -mass * c_hat

@@ -172,6 +172,19 @@ class Model:
             self.modal_point_shapes[first:first + count, :, :, :ne] = body.shapes
             first += count
 
+    def beam_layout(self, name):
+        """The :class:`~softloco.bodies.BeamLayout` of the geometrically exact beam ``name``."""
+        if name not in self.beams:
+            raise field_error(ModelError, "beam", name, f"not a beam of the model {list(self.beams)}")
+        return self.beams[name]
+
+    def body_of_joint(self, name):
+        """Index of the body that the joint called ``name`` attaches to its parent."""
+        try:
+            return self._joint_names_all.index(name)
+        except ValueError:
+            raise field_error(ModelError, "joint", name, "not in the model") from None
+
     def joint_name_of_body(self, j):
         """Name of the joint that attaches body ``j`` to its parent."""
         return self._joint_names_all[j]
