@@ -23,3 +23,35 @@ def field_error(cls, field, value, requirement):
     if len(text) > 200:
         text = text[:200] + "..."
     return cls(f"{field} = {text}: {requirement}")
+
+
+class DynamicsError(SoftlocoError):
+    """The equations of motion cannot be solved at this state."""
+
+
+class SingularInertiaError(DynamicsError):
+    """A joint-space inertia ``D = S^T M^A S`` (or the reference body's articulated inertia) is
+    singular or indefinite: the bodies beyond that joint give it no inertia along some of its
+    degrees of freedom (a massless body, a joint axis along which nothing moves).
+
+    Raised by the compiled kernels with the body index and the smallest Cholesky pivot relative
+    to its diagonal entry; :meth:`for_model` names the joint.
+    """
+
+    def __init__(self, body, pivot_ratio, message=None):
+        super().__init__(message or f"body {body}: joint-space inertia not positive definite "
+                                    f"(relative pivot {pivot_ratio:.3g})")
+        self.body, self.pivot_ratio = body, pivot_ratio
+
+    def for_model(self, model):
+        """The same error, its message naming the joint (or the reference body) of ``model``."""
+        body = self.body
+        if body == 0:
+            what = f"the reference body {model.body_names[0]!r}: its articulated inertia"
+        else:
+            what = (f"joint {model.joint_name_of_body(body)!r} (body {model.body_names[body]!r}): "
+                    "its joint-space inertia S^T M^A S")
+        return SingularInertiaError(
+            body, self.pivot_ratio,
+            f"{what} is singular or indefinite (relative Cholesky pivot {self.pivot_ratio:.3g}): "
+            "the bodies it moves have no inertia along some of its degrees of freedom")
