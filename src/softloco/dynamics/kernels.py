@@ -27,6 +27,7 @@ import numba
 import numpy as np
 
 from softloco.dynamics.modal import modal_terms, modal_tip_motions
+from softloco.errors import SingularInertiaError
 from softloco.model.joints import JOINT_EXPONENTIAL, JOINT_PRISMATIC, JOINT_REVOLUTE
 from softloco.spatial.action import (
     Ad_inv_transpose_wrench_into,
@@ -39,6 +40,10 @@ from softloco.spatial.action import (
     inertia_in_frame_into,
     matvec6_into,
     rigid_inertia_in_frame_into,
+    shift_inertia_into,
+    shift_twist_into,
+    shift_wrench_into,
+    symmetrize,
 )
 from softloco.spatial.lie import Ad_inv, exp_se3, tangent_se3, tangent_se3_dot
 
@@ -236,6 +241,39 @@ def tree_kinematics(parent, joint_kind, joint_placement, joint_basis, joint_offs
 
 
 @numba.njit(cache=True)
+def _move_to_body_origins(joint_dof, v_start, modal, poses, V, S, c, S_tip, c_tip):
+    """Express every body's twist, motion subspace and velocity-product terms about its own
+    origin p_j (world axes) instead of the world origin, in place; return the orientations
+    (nb, 4, 4): the poses with zero translation, which map body-frame quantities to these.
+
+    The recursions then move articulated quantities between neighbours over the short arms
+    p_j - p_i; about a distant common origin, the inertias of slender bodies (m |p|^2 against
+    a small torsional inertia) would lose digits (docs/design.md).
+    """
+    nb = poses.shape[0]
+    frames = poses.copy()
+    moved = np.empty(6)
+    for j in range(nb):
+        p = poses[j, :3, 3]
+        frames[j, :3, 3] = 0.0
+        shift_twist_into(V[j], p, moved)
+        V[j] = moved
+        shift_twist_into(c[j], p, moved)
+        c[j] = moved
+        for k in range(joint_dof[j]):
+            shift_twist_into(S[v_start[j] + k], p, moved)
+            S[v_start[j] + k] = moved
+        if modal is not None:
+            for k in range(modal[0][j, 0]):
+                shift_twist_into(S_tip[j, :, k], p, moved)
+                S_tip[j, :, k] = moved
+            if modal[0][j, 0] > 0:
+                shift_twist_into(c_tip[j], p, moved)
+                c_tip[j] = moved
+    return frames
+
+
+@numba.njit(cache=True)
 def _add_world_inertias(poses, added_inertia, IA):
     """IA[j] += Ad(g_j)^-T added_inertia[j] Ad(g_j)^-1 for every body (added mass, world frame)."""
     added = np.empty((6, 6))
@@ -246,26 +284,70 @@ def _add_world_inertias(poses, added_inertia, IA):
                 IA[j, r, col] += added[r, col]
 
 
+#: a joint-space inertia whose Cholesky pivot (or diagonal entry) falls below this fraction of
+#: its reference is singular: what remains is round-off (docs/design.md)
+PIVOT_TOLERANCE = 1e-12
+
+
 @numba.njit(cache=True, inline="always")
-def _spd_inverse(D, d, out, work):
-    """out[:d, :d] = inverse of the symmetric positive definite D[:d, :d] (Gauss-Jordan without
-    pivoting, stable for SPD matrices); ``work`` is a (6, 6) scratch array."""
-    for r in range(d):
-        for col in range(d):
-            work[r, col] = D[r, col]
-            out[r, col] = 0.0
-        out[r, r] = 1.0
-    for k in range(d):
-        pivot = 1.0 / work[k, k]
-        for col in range(d):
-            work[k, col] *= pivot
-            out[k, col] *= pivot
-        for r in range(d):
-            if r != k:
-                factor = work[r, k]
-                for col in range(d):
-                    work[r, col] -= factor * work[k, col]
-                    out[r, col] -= factor * out[k, col]
+def _spd_inverse(D, n, out, L, L_inv):
+    """out[:n, :n] = D[:n, :n]^-1 for a symmetric positive definite D, by Cholesky
+    (D = L L^T, D^-1 = L^-T L^-1: exactly symmetric). ``L`` and ``L_inv`` are (n, n) scratch.
+
+    Returns the smallest pivot relative to its diagonal entry, ``min_k L_kk^2 / D_kk`` (1 for a
+    diagonal D, about 1 / cond for a badly coupled one). At or below :data:`PIVOT_TOLERANCE`, D
+    is singular or indefinite and ``out`` is not written; NaN entries give NaN.
+    """
+    smallest = 1.0
+    for k in range(n):
+        pivot = D[k, k]
+        for m in range(k):
+            pivot -= L[k, m] * L[k, m]
+        ratio = pivot / D[k, k] if D[k, k] > 0.0 else min(pivot, 0.0)
+        if ratio <= PIVOT_TOLERANCE:
+            return ratio
+        smallest = min(smallest, ratio)
+        L[k, k] = math.sqrt(pivot)
+        for r in range(k + 1, n):
+            value = D[r, k]
+            for m in range(k):
+                value -= L[r, m] * L[k, m]
+            L[r, k] = value / L[k, k]
+    for col in range(n):                      # L^-1, lower triangular
+        L_inv[col, col] = 1.0 / L[col, col]
+        for r in range(col + 1, n):
+            value = 0.0
+            for m in range(col, r):
+                value -= L[r, m] * L_inv[m, col]
+            L_inv[r, col] = value / L[r, r]
+    for r in range(n):                        # (L^-T L^-1)_rc, one triangle mirrored
+        for col in range(r, n):
+            value = 0.0
+            for m in range(col, n):
+                value += L_inv[m, r] * L_inv[m, col]
+            out[r, col] = out[col, r] = value
+    return smallest
+
+
+@numba.njit(cache=True, inline="always")
+def _joint_space_inertia(S, U, s, d, D):
+    """D[:d, :d] = S_j^T M^A S_j (eq. 59's k) from the rows ``S[s + a]`` and ``U[s + a] = M^A
+    S[s + a]``, one triangle mirrored (exactly symmetric). Returns the smallest diagonal entry
+    relative to the sum of the magnitudes of its terms: near zero, the entry is round-off (no
+    inertia along that degree of freedom)."""
+    smallest = 1.0
+    for a in range(d):
+        magnitude = 0.0
+        for r in range(6):
+            magnitude += abs(S[s + a, r] * U[s + a, r])
+        for b in range(a, d):
+            value = 0.0
+            for r in range(6):
+                value += S[s + a, r] * U[s + b, r]
+            D[a, b] = D[b, a] = value
+        if D[a, a] < smallest * magnitude:
+            smallest = D[a, a] / magnitude
+    return smallest
 
 
 @numba.njit(cache=True)
@@ -360,12 +442,13 @@ def mixed_dynamics_kernel(
         parent, joint_kind, joint_placement, joint_basis, joint_offset, joint_dof, v_start,
         modal, centred_base, base_twist, q, dq,
     )
+    frames = _move_to_body_origins(joint_dof, v_start, modal, poses, V, S, c, S_tip, c_tip)
     IA = np.empty((nb, 6, 6))
     pA = np.empty((nb, 6))
     momentum = np.empty(6)
     wrench = np.empty(6)
     for j in range(nb):
-        rigid_inertia_in_frame_into(poses[j], body_mass[j], body_com[j],
+        rigid_inertia_in_frame_into(frames[j], body_mass[j], body_com[j],
                                     body_rotational_inertia[j], IA[j])
         matvec6_into(IA[j], V[j], momentum)
         coad_wrench_into(V[j], momentum, pA[j])
@@ -374,14 +457,14 @@ def mixed_dynamics_kernel(
             pA[j, r] = -pA[j, r] - (IA[j, r, 0] * gravity[0] + IA[j, r, 1] * gravity[1]
                                     + IA[j, r, 2] * gravity[2])
     if modal is not None:
-        Mc, m_A, e_A = _modal_body_terms(modal, gravity, poses, V, q, dq, tau_imposed, IA, pA)
+        Mc, m_A, e_A = _modal_body_terms(modal, gravity, frames, V, q, dq, tau_imposed, IA, pA)
     for j in range(nb):
         if external_wrench.shape[0] > 0:
-            Ad_inv_transpose_wrench_into(poses[j], external_wrench[j], wrench)
+            Ad_inv_transpose_wrench_into(frames[j], external_wrench[j], wrench)
             for r in range(6):
                 pA[j, r] -= wrench[r]
     if added_inertia.shape[0] > 0:
-        _add_world_inertias(poses, added_inertia, IA)
+        _add_world_inertias(frames, added_inertia, IA)
 
     # Backward recursion (eqs. 56-68).
     # per joint velocity v = v_start[j] + a: U[v] = column a of M^+ S_j, u[v], D_inv[v, :d] = row
@@ -392,16 +475,24 @@ def mixed_dynamics_kernel(
     u = np.empty(nv)
     D = np.empty((6, 6))
     W = np.empty((6, 6))
+    L = np.empty((6, 6))
+    L_inv = np.empty((6, 6))
     Ia = np.empty((6, 6))
     pa = np.empty(6)
+    Ia_parent = np.empty((6, 6))
+    pa_parent = np.empty(6)
+    arm = np.empty(3)
     gamma = np.empty(6)
     scratch = np.empty(6)
     if modal is not None:
         m_inv = np.zeros_like(m_A)
+        L_modal = np.empty(m_A.shape[1:])
+        L_inv_modal = np.empty(m_A.shape[1:])
     for j in range(nb - 1, -1, -1):
         if modal is not None:
             if modal[0][j, 0] > 0:
-                _condense_modal(modal[0][j, 0], IA[j], pA[j], Mc[j], m_A[j], e_A[j], m_inv[j])
+                _condense_modal(j, modal[0][j, 0], IA[j], pA[j], Mc[j], m_A[j], e_A[j], m_inv[j],
+                                L_modal, L_inv_modal)
         if j == 0:
             break
         i = parent[j]
@@ -428,14 +519,14 @@ def mixed_dynamics_kernel(
                                  + joint_damping[s + a, b] * dq[s + b])
                 for r in range(6):
                     u[s + a] -= S[s + a, r] * pA[j, r]
-                for b in range(d):
-                    D[a, b] = 0.0
-                    for r in range(6):
-                        D[a, b] += S[s + a, r] * U[s + b, r]
-            if d == 1:
-                D_inv[s, 0] = 1.0 / D[0, 0]
-            else:
-                _spd_inverse(D, d, D_inv[s:s + d], W)
+            ratio = _joint_space_inertia(S, U, s, d, D)
+            if ratio > PIVOT_TOLERANCE:
+                if d == 1:
+                    D_inv[s, 0] = 1.0 / D[0, 0]
+                else:
+                    ratio = _spd_inverse(D, d, D_inv[s:s + d], L, L_inv)
+            if ratio <= PIVOT_TOLERANCE:
+                raise SingularInertiaError(j, ratio)
             # W = U k^-1; Upsilon = M^+ - W U^T (eqs. 59-60);
             # gamma-term: pa = p^A + Upsilon c + W u = p^A + M^+ c + W (u - U^T c) (eq. 61)
             for r in range(6):
@@ -452,33 +543,40 @@ def mixed_dynamics_kernel(
                 pa[r] = pA[j, r] + scratch[r]
                 for a in range(d):
                     pa[r] += W[r, a] * gamma[a]
-                for col in range(6):
+                # one triangle mirrored: Ia stays exactly symmetric (docs/design.md)
+                for col in range(r, 6):
                     update = 0.0
                     for a in range(d):
                         update += W[r, a] * U[s + a, col]
-                    Ia[r, col] = IA[j, r, col] - update
-        # accumulate on the parent (eqs. 62-66)
+                    Ia[r, col] = Ia[col, r] = IA[j, r, col] - update
+        # accumulate on the parent, moved from p_j to p_i (eqs. 62-66)
+        for r in range(3):
+            arm[r] = poses[j, r, 3] - poses[i, r, 3]
+        shift_inertia_into(Ia, arm, Ia_parent)
+        shift_wrench_into(pa, arm, pa_parent)
         for r in range(6):
-            pA[i, r] += pa[r]
+            pA[i, r] += pa_parent[r]
             for col in range(6):
-                IA[i, r, col] += Ia[r, col]
+                IA[i, r, col] += Ia_parent[r, col]
         if modal is not None:
             if modal[0][i, 0] > 0:
-                _accumulate_on_tip(modal[0][i, 0], Ia, pa, S_tip[i], c_tip[i], IA[i], pA[i],
-                                   Mc[i], m_A[i], e_A[i])
+                _accumulate_on_tip(modal[0][i, 0], Ia_parent, pa_parent, S_tip[i], c_tip[i],
+                                   IA[i], pA[i], Mc[i], m_A[i], e_A[i])
 
     # Locomotion model (eq. 22): M_0^+ A_0 = F_0^+ = -pA_0, unless the base motion is imposed.
     A = np.empty((nb, 6))
     body_wrench = np.zeros((nb, 6))
     if base_imposed:
-        Ad_twist_into(poses[0], base_acceleration_imposed, A[0])
+        Ad_twist_into(frames[0], base_acceleration_imposed, A[0])
         matvec6_into(IA[0], A[0], scratch)
         for r in range(6):
             scratch[r] += pA[0, r]
-        Ad_transpose_wrench_into(poses[0], scratch, body_wrench[0])
+        Ad_transpose_wrench_into(frames[0], scratch, body_wrench[0])
     else:
         base_inverse = np.empty((6, 6))
-        _spd_inverse(IA[0], 6, base_inverse, W)
+        ratio = _spd_inverse(IA[0], 6, base_inverse, L, L_inv)
+        if ratio <= PIVOT_TOLERANCE:
+            raise SingularInertiaError(0, ratio)
         matvec6_into(base_inverse, pA[0], A[0])
         for r in range(6):
             A[0, r] = -A[0, r]
@@ -493,8 +591,11 @@ def mixed_dynamics_kernel(
     for j in range(nb):
         d, s = joint_dof[j], v_start[j]
         if j > 0:
+            for r in range(3):
+                arm[r] = poses[j, r, 3] - poses[parent[j], r, 3]
+            shift_twist_into(A_distal[parent[j]], arm, a)
             for r in range(6):
-                a[r] = A_distal[parent[j], r] + c[j, r]                     # eq. 69
+                a[r] += c[j, r]                                             # eq. 69
             if d > 0 and not imposed[s]:
                 for b in range(d):                                          # eq. 71
                     scratch[b] = u[s + b]
@@ -519,8 +620,8 @@ def mixed_dynamics_kernel(
                     for b in range(d):   # the actuator supplies what the spring-damper does not
                         tau[s + k] += (joint_stiffness[s + k, b] * q[s + b]
                                        + joint_damping[s + k, b] * dq[s + b])
-            Ad_transpose_wrench_into(poses[j], f, body_wrench[j])
-        Ad_inv_twist_into(poses[j], A[j], body_acceleration[j])
+            Ad_transpose_wrench_into(frames[j], f, body_wrench[j])
+        Ad_inv_twist_into(frames[j], A[j], body_acceleration[j])
         for r in range(6):
             A_distal[j, r] = A[j, r]
         if modal is not None:
@@ -534,11 +635,18 @@ def mixed_dynamics_kernel(
 
 
 @numba.njit(cache=True, inline="always")
-def _condense_modal(ne, IA, pA, Mc, m, e, m_inv):
-    """Modal condensation (eqs. 67-68): IA -= Mc^T m^-1 Mc, pA -= Mc^T m^-1 e; m_inv = m^-1."""
-    m_inv[:ne, :ne] = np.linalg.inv(m[:ne, :ne])
+def _condense_modal(j, ne, IA, pA, Mc, m, e, m_inv, L, L_inv):
+    """Modal condensation (eqs. 67-68) of body j: IA -= Mc^T m^-1 Mc, pA -= Mc^T m^-1 e;
+    m_inv = m^-1. Every matrix is kept exactly symmetric (docs/design.md); ``L``, ``L_inv``
+    are (NE, NE) scratch."""
+    symmetrize(m, ne)
+    ratio = _spd_inverse(m, ne, m_inv, L, L_inv)
+    if ratio <= PIVOT_TOLERANCE:
+        raise SingularInertiaError(j, ratio)
     W = Mc[:ne].T @ m_inv[:ne, :ne]
-    IA -= W @ Mc[:ne]
+    reduction = W @ Mc[:ne]
+    symmetrize(reduction, 6)
+    IA -= reduction
     pA -= W @ e[:ne]
 
 
@@ -550,7 +658,9 @@ def _accumulate_on_tip(ne, Ia, pa, S_tip, c_tip, IA, pA, Mc, m, e):
     pA += Ia @ c_tip
     S = S_tip[:, :ne]
     Mc[:ne] += S.T @ Ia
-    m[:ne, :ne] += S.T @ Ia @ S
+    coupling = S.T @ Ia @ S
+    symmetrize(coupling, ne)
+    m[:ne, :ne] += coupling
     e[:ne] += S.T @ bias
 
 

@@ -5,7 +5,7 @@ from typing import NamedTuple
 import numpy as np
 
 from softloco.dynamics.kernels import mixed_dynamics_kernel
-from softloco.errors import StateError, field_error
+from softloco.errors import SingularInertiaError, StateError, field_error
 from softloco.state import check_state_for
 from softloco.validation import as_float_array
 
@@ -117,10 +117,13 @@ def mixed_dynamics(model, state, imposed=None, joint_acceleration=None, joint_to
               else as_float_array(external_wrench, (model.nb, 6), "external_wrench", copy=False))
     added = (NO_INERTIA if added_inertia is None
              else as_float_array(added_inertia, (model.nb, 6, 6), "added_inertia", copy=False))
-    return DynamicsResult(*mixed_dynamics_kernel(
-        *model.kernel_arrays, state.base_pose, state.base_twist, state.q, state.dq, mask, ddq,
-        tau, base_imposed, base_ddq, wrench, added,
-    ))
+    try:
+        return DynamicsResult(*mixed_dynamics_kernel(
+            *model.kernel_arrays, state.base_pose, state.base_twist, state.q, state.dq, mask,
+            ddq, tau, base_imposed, base_ddq, wrench, added,
+        ))
+    except SingularInertiaError as error:
+        raise error.for_model(model) from None
 
 
 def forward_dynamics(model, state, joint_torque=None, external_wrench=None, added_inertia=None,

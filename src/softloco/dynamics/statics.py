@@ -13,7 +13,7 @@ import scipy.linalg
 
 from softloco.dynamics.kernels import mixed_dynamics_kernel, tree_kinematics
 from softloco.dynamics.mixed import NO_INERTIA, NO_WRENCH
-from softloco.errors import SoftlocoError, StateError, field_error
+from softloco.errors import SingularInertiaError, SoftlocoError, StateError, field_error
 from softloco.loads.interface import sum_loads
 from softloco.spatial.action import Ad_inv_twist_into
 from softloco.state import State
@@ -211,10 +211,13 @@ def _modal_linearization(model, q, base_pose, loads, base, step):
     free = np.zeros(nv, dtype=np.bool_)
 
     def accelerations(q_, dq_, tau):
-        base_acc, ddq, _, _, _, _ = mixed_dynamics_kernel(
-            *model.kernel_arrays, base_pose, np.zeros(6), q_, dq_, free, np.zeros(nv),
-            tau + force, base == "fixed", np.zeros(6), wrench, added,
-        )
+        try:
+            _, ddq, _, _, _, _ = mixed_dynamics_kernel(
+                *model.kernel_arrays, base_pose, np.zeros(6), q_, dq_, free, np.zeros(nv),
+                tau + force, base == "fixed", np.zeros(6), wrench, added,
+            )
+        except SingularInertiaError as error:
+            raise error.for_model(model) from None
         return ddq
 
     zero = np.zeros(nv)

@@ -107,15 +107,16 @@ def rigid_inertia_in_frame_into(g, mass, com, rotational_inertia, out):
          g[2, 0] * com[0] + g[2, 1] * com[1] + g[2, 2] * com[2] + g[2, 3])
     cc = c[0] * c[0] + c[1] * c[1] + c[2] * c[2]
     for a in range(3):
-        for b in range(3):
-            # (R J R^T)_ab + m (|c|^2 delta_ab - c_a c_b)
+        for b in range(a, 3):
+            # (R J R^T)_ab + m (|c|^2 delta_ab - c_a c_b), one triangle mirrored: exactly
+            # symmetric (the articulated-body reduction amplifies any skew part, docs/design.md)
             s = 0.0
             for k in range(3):
                 s += g[a, k] * (rotational_inertia[k, 0] * g[b, 0]
                                 + rotational_inertia[k, 1] * g[b, 1]
                                 + rotational_inertia[k, 2] * g[b, 2])
-            out[3 + a, 3 + b] = s - mass * c[a] * c[b]
-            out[a, b] = 0.0
+            out[3 + a, 3 + b] = out[3 + b, 3 + a] = s - mass * c[a] * c[b]
+            out[a, b] = out[b, a] = 0.0
         out[3 + a, 3 + a] += mass * cc
         out[a, a] = mass
     m0, m1, m2 = mass * c[0], mass * c[1], mass * c[2]
@@ -130,7 +131,9 @@ def rigid_inertia_in_frame_into(g, mass, com, rotational_inertia, out):
 
 @numba.njit(cache=True)
 def inertia_in_frame_into(g, inertia, out):
-    """out (6, 6) = Ad(g)^-T @ inertia @ Ad(g)^-1 for a general inertia given in the frame of g."""
+    """out (6, 6) = Ad(g)^-T @ sym(inertia) @ Ad(g)^-1 for an inertia (6, 6) given in the frame
+    of g: the symmetric part of the result, exactly symmetric (inertias are symmetric; rounding
+    would leave a skew part that the articulated-body reduction amplifies, docs/design.md)."""
     unit = np.zeros(6)
     column = np.empty(6)
     momentum = np.empty(6)
@@ -142,3 +145,62 @@ def inertia_in_frame_into(g, inertia, out):
         matvec6_into(inertia, column, momentum)
         Ad_inv_transpose_wrench_into(g, momentum, moved)
         out[:, k] = moved
+    symmetrize(out, 6)
+
+
+@numba.njit(cache=True, inline="always")
+def symmetrize(A, n):
+    """Replace the leading (n, n) block of A by its symmetric part, in place."""
+    for r in range(n):
+        for col in range(r + 1, n):
+            A[r, col] = A[col, r] = 0.5 * (A[r, col] + A[col, r])
+
+
+@numba.njit(cache=True, inline="always")
+def shift_twist_into(x, d, out):
+    """out = the twist x (6,) given at a point P, expressed at the point P + d (same axes):
+    (v + w x d, w)."""
+    out[0] = x[0] + x[4] * d[2] - x[5] * d[1]
+    out[1] = x[1] + x[5] * d[0] - x[3] * d[2]
+    out[2] = x[2] + x[3] * d[1] - x[4] * d[0]
+    out[3], out[4], out[5] = x[3], x[4], x[5]
+
+
+@numba.njit(cache=True, inline="always")
+def shift_wrench_into(f, d, out):
+    """out = the wrench f (6,) given about the point P + d, taken about the point P (same
+    axes): (f, m + d x f)."""
+    out[0], out[1], out[2] = f[0], f[1], f[2]
+    out[3] = f[3] + d[1] * f[2] - d[2] * f[1]
+    out[4] = f[4] + d[2] * f[0] - d[0] * f[2]
+    out[5] = f[5] + d[0] * f[1] - d[1] * f[0]
+
+
+@numba.njit(cache=True, inline="always")
+def shift_inertia_into(inertia, d, out):
+    """out (6, 6) = X^T inertia X: a symmetric inertia given about the point P + d, taken about
+    the point P (same axes), X = ``[[I, -d^], [0, I]]`` the twist shift of
+    :func:`shift_twist_into`. With inertia = [[A, B], [B^T, C]] (3x3 blocks) and
+    E = B - A d^: ``[[A, E], [E^T, C + d^ E - B^T d^]]``, exactly symmetric."""
+    for r in range(3):
+        a0, a1, a2 = inertia[r, 0], inertia[r, 1], inertia[r, 2]
+        out[r, 3] = inertia[r, 3] - (a1 * d[2] - a2 * d[1])        # E = B - A d^
+        out[r, 4] = inertia[r, 4] - (a2 * d[0] - a0 * d[2])
+        out[r, 5] = inertia[r, 5] - (a0 * d[1] - a1 * d[0])
+        for col in range(3):
+            out[r, col] = inertia[r, col]
+    for col in range(3):
+        e0, e1, e2 = out[0, 3 + col], out[1, 3 + col], out[2, 3 + col]
+        out[3, 3 + col] = inertia[3, 3 + col] + d[1] * e2 - d[2] * e1     # C + d^ E
+        out[4, 3 + col] = inertia[4, 3 + col] + d[2] * e0 - d[0] * e2
+        out[5, 3 + col] = inertia[5, 3 + col] + d[0] * e1 - d[1] * e0
+    for r in range(3):
+        b0, b1, b2 = inertia[0, 3 + r], inertia[1, 3 + r], inertia[2, 3 + r]
+        out[3 + r, 3] -= b1 * d[2] - b2 * d[1]                             # - B^T d^
+        out[3 + r, 4] -= b2 * d[0] - b0 * d[2]
+        out[3 + r, 5] -= b0 * d[1] - b1 * d[0]
+        for col in range(3):
+            out[3 + col, r] = out[r, 3 + col]
+    for r in range(3, 6):
+        for col in range(r + 1, 6):
+            out[r, col] = out[col, r] = 0.5 * (out[r, col] + out[col, r])
