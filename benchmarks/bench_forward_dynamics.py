@@ -1,7 +1,9 @@
 """Benchmark softloco's forward dynamics against Pinocchio's ABA on free-floating trees.
 
-For chains and branching trees of revolute joints on a free-flyer base (random placements and
-inertias), each size times, in the same run and after warm-up (Numba compilation):
+For chains and branching trees of revolute joints, and of spherical joints (the multi-DoF path:
+softloco's ``ExponentialJoint`` on the three rotations, as in 3-D beam strain joints, against
+Pinocchio's ``JointModelSpherical``), on a free-flyer base with random placements and inertias,
+each size times, in the same run and after warm-up (Numba compilation):
 
 * ``pin``: ``pin.aba(model, data, q, v, tau)`` (Pinocchio's default LOCAL convention);
 * ``softloco``: the public ``softloco.forward_dynamics(model, state, joint_torque=tau)``,
@@ -22,6 +24,7 @@ Usage::
     python benchmarks/bench_forward_dynamics.py            # 10, 50, 100, 200, 500 bodies
     python benchmarks/bench_forward_dynamics.py --quick    # smoke run (CI)
     python benchmarks/bench_forward_dynamics.py --sizes 50 100 --repeat 9
+    python benchmarks/bench_forward_dynamics.py --joint spherical
 """
 
 import argparse
@@ -34,6 +37,7 @@ import numpy as np
 import softloco
 import softloco.dynamics.mixed as mixed_module
 from softloco.dynamics.kernels import acceleration_kernel, mixed_dynamics_kernel
+from softloco.spatial.lie import exp_so3, tangent_so3, tangent_so3_rate
 
 try:
     import pinocchio as pin
@@ -41,6 +45,11 @@ except ImportError:  # the comparison needs the test extra; softloco alone is st
     pin = None
 
 TOPOLOGIES = ("chain", "branching")
+JOINTS = ("revolute", "spherical")
+ROTATIONS = np.vstack([np.zeros((3, 3)), np.eye(3)])   # motion basis of a spherical joint
+#: Pinocchio's Data holds (nv, nv, nv) second-order derivative tensors: 1.7 GB at 100 spherical
+#: bodies, 13 GB at 200, so spherical trees stop at this size
+SPHERICAL_MAX_BODIES = 100
 FULL_SIZES = (10, 50, 100, 200, 500)
 QUICK_SIZES = (10, 50, 100)
 AGREEMENT_TOLERANCE = 1e-8
@@ -66,8 +75,9 @@ def _inertia(rng):
     return mass, rng.normal(scale=0.1, size=3), 0.5 * (J + J.T)
 
 
-def build_models(n, topology, seed=0):
-    """The same random tree (base + ``n - 1`` revolute bodies) in softloco and in Pinocchio.
+def build_models(n, topology, seed=0, joint="revolute"):
+    """The same random tree (base + ``n - 1`` bodies on ``joint`` joints) in softloco and in
+    Pinocchio.
 
     Returns ``(softloco model, pin model or None, rng)``. Pinocchio's joint frame is softloco's
     body frame; its free flyer carries the base.
@@ -90,11 +100,15 @@ def build_models(n, topology, seed=0):
         placement[:3, :3] = _rotation(rng)
         placement[:3, 3] = rng.normal(scale=0.3, size=3)
         inertia = _inertia(rng)
-        builder.add_body(f"b{k}", f"b{parent}", softloco.RevoluteJoint(axis),
+        spherical = joint == "spherical"
+        builder.add_body(f"b{k}", f"b{parent}",
+                         softloco.ExponentialJoint(ROTATIONS) if spherical
+                         else softloco.RevoluteJoint(axis),
                          softloco.RigidInertia(*inertia), placement=placement)
         if pin is not None:
             # softloco body k is Pinocchio joint k + 1 (joint 1 is the free flyer)
-            jid = pm.addJoint(parent + 1, pin.JointModelRevoluteUnaligned(axis),
+            jid = pm.addJoint(parent + 1, pin.JointModelSpherical() if spherical
+                              else pin.JointModelRevoluteUnaligned(axis),
                               pin.SE3(placement[:3, :3].copy(), placement[:3, 3].copy()), f"j{k}")
             pm.appendBodyToJoint(jid, pin.Inertia(*inertia), pin.SE3.Identity())
     return builder.build(), (pm if pin is not None else None), rng
@@ -109,12 +123,32 @@ def random_inputs(model, rng):
     return state, rng.normal(size=model.nv)
 
 
-def pin_configuration(state):
-    """Pinocchio (q, v) of a softloco state: q = [p, quaternion (x, y, z, w), joints]."""
-    R = state.base_pose[:3, :3]
-    quat = pin.Quaternion(R.copy())  # scalar-last storage in .coeffs()
-    q = np.concatenate([state.base_pose[:3, 3], quat.coeffs(), state.q])
-    return q, np.concatenate([state.base_twist, state.dq])
+def _quaternion(R):
+    return pin.Quaternion(R.copy()).coeffs()  # scalar-last storage (x, y, z, w)
+
+
+def pin_configuration(state, joint="revolute"):
+    """Pinocchio (q, v) of a softloco state: q = [p, quaternion (x, y, z, w), joints]. A
+    spherical joint's exponential coordinates r become the quaternion of exp(r^) and its rates
+    the body angular velocity T(r) dr/dt (T the right tangent of SO(3))."""
+    if joint == "revolute":
+        q_joints, v_joints = state.q, state.dq
+    else:
+        r, dr = state.q.reshape(-1, 3), state.dq.reshape(-1, 3)
+        q_joints = np.concatenate([_quaternion(exp_so3(x)) for x in r])
+        v_joints = np.concatenate([tangent_so3(x) @ y for x, y in zip(r, dr, strict=True)])
+    q = np.concatenate([state.base_pose[:3, 3], _quaternion(state.base_pose[:3, :3]), q_joints])
+    return q, np.concatenate([state.base_twist, v_joints])
+
+
+def pin_joint_acceleration(state, ddq, joint="revolute"):
+    """Pinocchio's joint accelerations of softloco's: for spherical joints the body angular
+    acceleration T(r) d2r/dt2 + dT/dt dr/dt."""
+    if joint == "revolute":
+        return ddq
+    r, dr, ddr = (x.reshape(-1, 3) for x in (state.q, state.dq, ddq))
+    return np.concatenate([tangent_so3(x) @ z + tangent_so3_rate(x, y)
+                           for x, y, z in zip(r, dr, ddr, strict=True)])
 
 
 def kernel_arguments(model, state, tau):
@@ -163,13 +197,28 @@ def best_times(functions, repeat, min_time):
     return best
 
 
+def dense_solution(pm, data, q, v, tau):
+    """Accelerations (6 + nv,) solving Pinocchio's joint-space equations densely, and the mass
+    matrix's condition number. The mass matrix is built from ``rnea`` by unit accelerations:
+    ``crba`` assumes every subtree's velocities contiguous (joints added depth-first), which
+    the random branching trees here are not."""
+    zero = np.zeros(pm.nv)
+    rest = pin.rnea(pm, data, q, zero, zero)
+    M = np.column_stack([pin.rnea(pm, data, q, zero, unit) - rest for unit in np.eye(pm.nv)])
+    M = 0.5 * (M + M.T)
+    return np.linalg.solve(M, tau - pin.rnea(pm, data, q, v, zero)), np.linalg.cond(M)
+
+
 def relative_error(value, reference):
     return np.linalg.norm(value - reference) / np.linalg.norm(reference)
 
 
-def run_case(n, topology, repeat, min_time):
-    model, pm, rng = build_models(n, topology, seed=n + (0 if topology == "chain" else 7919))
+def run_case(n, topology, repeat, min_time, joint="revolute"):
+    model, pm, rng = build_models(n, topology, seed=n + (0 if topology == "chain" else 7919),
+                                  joint=joint)
     state, tau = random_inputs(model, rng)
+    if joint == "spherical":       # zero joint torques: the same in both codes' coordinates
+        tau = np.zeros(model.nv)
     args = kernel_arguments(model, state, tau)
 
     def public():
@@ -180,21 +229,30 @@ def run_case(n, topology, repeat, min_time):
 
     result = public()                          # warm-up (compilation on the very first call)
     kernel_result = kernel()
-    row = {"n": n, "topology": topology}
+    row = {"n": n, "topology": topology, "joint": joint}
     # the kernel called directly returns exactly what the public call wraps
     if not (np.array_equal(kernel_result[:6], result.base_acceleration)
             and np.array_equal(kernel_result[6:], result.joint_acceleration)):
         raise SystemExit(f"kernel and forward_dynamics disagree ({topology}, {n} bodies)")
     if pm is not None:
         data = pm.createData()
-        q, v = pin_configuration(state)
+        q, v = pin_configuration(state, joint)
         tau_pin = np.concatenate([np.zeros(6), tau])
         ddq_pin = pin.aba(pm, data, q, v, tau_pin)
+        tolerance = AGREEMENT_TOLERANCE
+        if joint == "spherical":
+            # Pinocchio's aba loses its digits on long spherical chains (printed below): the
+            # reference is its rnea equations, solved densely
+            reference, cond = dense_solution(pm, data, q, v, tau_pin)
+            row["err_pin_aba"] = relative_error(ddq_pin, reference)
+            tolerance = max(tolerance, 1e3 * np.finfo(float).eps * cond)
+            ddq_pin = reference
         row["err_base"] = relative_error(result.base_acceleration, ddq_pin[:6])
-        row["err_joint"] = relative_error(result.joint_acceleration, ddq_pin[6:])
-        if max(row["err_base"], row["err_joint"]) > AGREEMENT_TOLERANCE:
+        row["err_joint"] = relative_error(
+            pin_joint_acceleration(state, result.joint_acceleration, joint), ddq_pin[6:])
+        if max(row["err_base"], row["err_joint"]) > tolerance:
             raise SystemExit(
-                f"softloco and Pinocchio disagree on {topology} of {n} bodies: relative error "
+                f"softloco and Pinocchio disagree on {joint} {topology} of {n} bodies: relative error "
                 f"base {row['err_base']:.2e}, joints {row['err_joint']:.2e}"
             )
         functions = {"pin": lambda: pin.aba(pm, data, q, v, tau_pin)}
@@ -215,7 +273,7 @@ def slope(rows, key, n_min=50):
 
 def print_table(rows):
     has_pin = all("pin" in r for r in rows)
-    header = (f"{'bodies':>6} {'topology':>9} {'pin us':>9} {'softloco us':>12} "
+    header = (f"{'bodies':>6} {'joint':>9} {'topology':>9} {'pin us':>9} {'softloco us':>12} "
               f"{'ratio':>6} {'kernel us':>10} {'ratio':>6} {'rel err':>8}")
     print(header)
     print("-" * len(header))
@@ -224,23 +282,28 @@ def print_table(rows):
         ratio = f"{r['softloco'] / r['pin']:6.2f}" if has_pin else f"{'n/a':>6}"
         kratio = f"{r['kernel'] / r['pin']:6.2f}" if has_pin else f"{'n/a':>6}"
         err = f"{max(r['err_base'], r['err_joint']):8.1e}" if has_pin else f"{'n/a':>8}"
-        print(f"{r['n']:6d} {r['topology']:>9} {pin_us} {r['softloco'] * 1e6:12.2f} {ratio} "
+        print(f"{r['n']:6d} {r['joint']:>9} {r['topology']:>9} {pin_us} {r['softloco'] * 1e6:12.2f} {ratio} "
               f"{r['kernel'] * 1e6:10.2f} {kratio} {err}")
+    wrong = [r for r in rows if "err_pin_aba" in r]
+    if wrong:
+        print("\nPinocchio's aba on spherical trees, relative error against its own dense solve "
+              "(softloco's 'rel err' is against that solve):")
+        for r in wrong:
+            print(f"  {r['n']:4d} bodies, {r['topology']}: {r['err_pin_aba']:.1e}")
     print()
     print("log-log slope of time against bodies (n >= 50):")
-    for topology in TOPOLOGIES:
-        sub = [r for r in rows if r["topology"] == topology]
-        if not sub:
-            continue
+    groups = sorted({(r["joint"], r["topology"]) for r in rows})
+    for joint, topology in groups:
+        sub = [r for r in rows if r["topology"] == topology and r["joint"] == joint]
         parts = [f"{key} {slope(sub, key):.3f}" for key in ("pin", "softloco", "kernel")
                  if has_pin or key != "pin"]
-        print(f"  {topology:>9}: " + ", ".join(parts))
+        print(f"  {joint:>9} {topology:>9}: " + ", ".join(parts))
     if has_pin:
         big = [r for r in rows if r["n"] >= 50]
         worst = max((r["softloco"] / r["pin"] for r in big), default=float("nan"))
         worst_kernel = max((r["kernel"] / r["pin"] for r in big), default=float("nan"))
-        worst_slope = max(slope([r for r in rows if r["topology"] == t], k)
-                          for t in TOPOLOGIES for k in ("softloco", "kernel"))
+        worst_slope = max(slope([r for r in rows if (r["joint"], r["topology"]) == g], k)
+                          for g in groups for k in ("softloco", "kernel"))
         print()
         print(f"targets (n >= 50): ratio <= 1.0 -> worst public {worst:.2f}, worst kernel "
               f"{worst_kernel:.2f}; slope <= 1.1 -> worst {worst_slope:.3f}")
@@ -255,6 +318,8 @@ def main(argv=None):
     parser.add_argument("--min-time", type=float,
                         help="seconds per timing loop (default 0.05, quick 0.005)")
     parser.add_argument("--topology", choices=TOPOLOGIES, nargs="+", default=list(TOPOLOGIES))
+    parser.add_argument("--joint", choices=JOINTS, nargs="+", default=list(JOINTS),
+                        help="joint kinds (spherical: the multi-DoF path)")
     args = parser.parse_args(argv)
     sizes = args.sizes or (QUICK_SIZES if args.quick else FULL_SIZES)
     repeat = args.repeat or (3 if args.quick else 7)
@@ -266,8 +331,9 @@ def main(argv=None):
           + (f"pinocchio {pin.__version__}" if pin is not None else "pinocchio not installed")
           + f"; best of {repeat} repeats; numpy {np.__version__}; python {sys.version.split()[0]}")
     start = time.perf_counter()
-    rows = [run_case(n, topology, repeat, min_time)
-            for topology in args.topology for n in sorted(sizes)]
+    rows = [run_case(n, topology, repeat, min_time, joint)
+            for joint in args.joint for topology in args.topology for n in sorted(sizes)
+            if joint == "revolute" or n <= SPHERICAL_MAX_BODIES]
     print_table(rows)
     print(f"\n(total {time.perf_counter() - start:.1f} s)")
     return 0

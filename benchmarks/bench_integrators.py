@@ -12,6 +12,12 @@
    strain joints of 3 rotational strains each) over 7 s of simulated time, thrown spinning
    under gravity (SoRoSim's published case: 7 s in about 1 s with ode45 at its default
    tolerances, rtol 1e-3 and atol 1e-6, which the first row uses too). Target: < 0.2 s.
+   A row at rtol 1e-6 shows that the steps follow the dynamics, not round-off.
+3. Damped 3-D rod (a clamped 0.4 m rod of 4 x 2 mm elliptic section, inextensible Kirchhoff
+   strains, viscous damping, gravity) of 16, 32 and 64 segments over 0.1 s with Radau IIA at
+   rtol 1e-6: steps, evaluations and wall time. Multi-DoF strain joints once lost their digits
+   in long chains and the integrators chased the noise (14,000 Radau steps at 16 segments);
+   the step count should now grow only as the rod's stiffest modes do.
 
 Usage::
 
@@ -206,7 +212,8 @@ def flying_rod_benchmark(quick):
     softloco.simulate(model, state, 0.01, progress=False)   # warm-up
     print(f"flying Cosserat rod: {dof} DoF, {duration:g} s simulated (ode45's defaults are "
           f"rtol 1e-3, atol 1e-6)")
-    for method, rtol, atol in (("dopri5", 1e-3, 1e-6), ("dop853", 1e-3, 1e-6)):
+    for method, rtol, atol in (("dopri5", 1e-3, 1e-6), ("dop853", 1e-3, 1e-6),
+                               ("dop853", 1e-6, 1e-9)):
         start = time.perf_counter()
         trajectory = softloco.simulate(model, state, duration, method=method, rtol=rtol,
                                        atol=atol, samples=141, progress=False)
@@ -216,12 +223,44 @@ def flying_rod_benchmark(quick):
               f"7 s) / softloco: {duration / 7.0 / elapsed:.0f}x (target: < 0.2 s for 7 s)")
 
 
+def damped_rod(segments):
+    """A clamped 3-D rod (0.4 m, 4 x 2 mm elliptic section) on inextensible Kirchhoff strain
+    joints (3 rotational strains each), damped, under gravity."""
+    from softloco.bodies import Beam, EllipticSection, GeometricallyExact
+
+    b = softloco.ModelBuilder(gravity=(0.0, 0.0, -9.81))
+    b.add_base("clamp", softloco.RigidInertia(1.0, rotational_inertia=np.eye(3)))
+    b.add_beam("rod", Beam(0.4, EllipticSection(4e-3, 2e-3), 1200.0, young_modulus=5e7,
+                           shear_modulus=2e6, damping=(0, 0, 0, 2e-7, 2e-6, 5e-7),
+                           strains="inextensible-kirchhoff"),
+               parent="clamp", discretization=GeometricallyExact(segments=segments))
+    return b.build()
+
+
+def damped_rod_benchmark(quick):
+    duration = 0.02 if quick else 0.1
+    print(f"damped 3-D rod, clamped, {duration:g} s simulated, Radau IIA rtol 1e-6:")
+    for segments in (16,) if quick else (16, 32, 64):
+        model = damped_rod(segments)
+        rng = np.random.default_rng(segments)
+        state = softloco.State(np.eye(4), np.zeros(6), rng.normal(0, 0.5, model.nq),
+                               rng.normal(0, 0.5, model.nv))
+        softloco.simulate(model, state, 1e-4, method="radau", fixed_base=True, progress=False)
+        start = time.perf_counter()
+        trajectory = softloco.simulate(model, state, duration, method="radau", rtol=1e-6,
+                                       fixed_base=True, progress=False)
+        elapsed = time.perf_counter() - start
+        print(f"  {segments:3d} segments ({model.nv} DoF): {trajectory.statistics.steps} steps, "
+              f"{trajectory.statistics.rhs_evaluations} evaluations, {elapsed:.3f} s wall")
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="smoke run of a few seconds")
     args = parser.parse_args()
     cantilever_benchmark(args.quick)
     flying_rod_benchmark(args.quick)
+    damped_rod_benchmark(args.quick)
 
 
 if __name__ == "__main__":

@@ -14,7 +14,7 @@ Shared by the round-trip (``test_multidof_round_trip.py``) and dense-solve
   physical kind only.
 """
 
-from functools import lru_cache
+from functools import cache
 
 import numpy as np
 from scipy.spatial.transform import Rotation
@@ -57,13 +57,13 @@ def free_mask(strains):
     return np.array(strains)
 
 
-@lru_cache(maxsize=None)
+@cache
 def beam_model(strains, segments, length=0.4, gravity=True):
     """Hub + beam of ``length`` m in ``segments`` strain joints, strains a key of
     :data:`BEAM_STRAINS`.
 
     At length 0.4 m: elliptic section 4 x 2 mm, 1200 kg/m^3, E = 50 MPa, G = 2 MPa (a soft
-    silicone rod, the issue's reproducer) with viscous damping 1 % of the stiffness (s); other
+    silicone rod) with viscous damping 1 % of the stiffness (s); other
     lengths scale the section and the hub geometrically. The hub weighs as much as the beam,
     with a rotational inertia of a 5-10 cm (times the scale) box, its frame off its centre of
     mass, and the beam clamped at an oblique placement.
@@ -97,6 +97,12 @@ def smooth_field(rng, abscissae, length, count, magnitude):
     return magnitude * (1.0 - X) * (a + b * np.cos(np.pi * X) + c * np.sin(2.0 * np.pi * X))
 
 
+def strain_magnitude(strains, length):
+    """(dof,) typical strain of each free component: curvatures 2 / length, stretch and shears
+    1e-3."""
+    return np.where(CURVATURES, 2.0 / length, 1e-3)[free_mask(BEAM_STRAINS.get(strains, strains))]
+
+
 def beam_state(model, strains, length, rng, moving=True):
     """A large, smooth 3-D deformation of the beam (:func:`smooth_field`): curvatures and twist
     ~2 / length (a few radians of overall bending and twist), stretch and shears ~1e-3 (stiff
@@ -109,7 +115,7 @@ def beam_state(model, strains, length, rng, moving=True):
     torques through the round trip.
     """
     mask = free_mask(BEAM_STRAINS.get(strains, strains))
-    magnitude = np.where(CURVATURES, 2.0 / length, 1e-3)[mask]
+    magnitude = strain_magnitude(strains, length)
     X = model.beams["rod"].joint_abscissae
     q = smooth_field(rng, X, length, mask.sum(), magnitude).ravel()
     dq = smooth_field(rng, X, length, mask.sum(), 3.0 * magnitude).ravel()
@@ -122,7 +128,7 @@ def beam_state(model, strains, length, rng, moving=True):
     return softloco.State(pose, twist, q, dq)
 
 
-@lru_cache(maxsize=None)
+@cache
 def ball_chain(n, link=0.1, gravity=True, seed=0):
     """A reference body and ``n`` rigid links in a chain on ball joints.
 
@@ -196,19 +202,25 @@ def grouped_error(value, reference, scale_sources, groups):
     return error
 
 
-def transmitted_scale(model, body_wrench):
+def transmitted_scale(model, body_wrench, body_pose):
     """(nv,) the size of the wrench each joint transmits, seen through its basis:
-    ``|b_lin| |F_j| + |b_ang| |C_j|`` for the column b of coordinate k of joint j and the
-    wrench ``(F_j, C_j)`` the parent exerts on body j (``body_wrench[j]``, body frame).
+    ``|b_lin| |F_j| + |b_ang| (|C_j| + R |F_j|)`` for the column b of coordinate k of joint j,
+    the wrench ``(F_j, C_j)`` the parent exerts on body j (``body_wrench[j]``) and the extent R
+    of the system (the largest distance of a body from the reference body, ``body_pose``).
 
     A joint's generalised force ``S^T f`` is a projection of that whole wrench, which carries
-    the stretch, shear and constraint forces and the three moments: no evaluation gives the
-    coordinate's torque to better than a rounding error of this size.
+    the stretch, shear and constraint forces and the three moments. The recursions carry
+    accelerations out from the base and wrenches in from the tips over the arms between
+    bodies, and each move of a wrench over an arm ``a`` rounds its moment by ``eps |a| |F|``:
+    no recursive evaluation, the inverse dynamics that serves as reference included, gives a
+    torque to better than a rounding error of this size.
     """
+    extent = np.linalg.norm(body_pose[:, :3, 3] - body_pose[0, :3, 3], axis=1).max()
     scale = np.zeros(model.nv)
     for j in range(1, model.nb):
         s, d = model.v_start[j], model.joint_dof[j]
         basis = model.joint_basis[j, :, :d]
-        scale[s:s + d] = (np.linalg.norm(basis[:3], axis=0) * np.linalg.norm(body_wrench[j, :3])
-                          + np.linalg.norm(basis[3:], axis=0) * np.linalg.norm(body_wrench[j, 3:]))
+        force, moment = np.linalg.norm(body_wrench[j, :3]), np.linalg.norm(body_wrench[j, 3:])
+        scale[s:s + d] = (np.linalg.norm(basis[:3], axis=0) * force
+                          + np.linalg.norm(basis[3:], axis=0) * (moment + extent * force))
     return scale

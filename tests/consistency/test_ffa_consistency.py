@@ -112,9 +112,14 @@ def joint_dissipation(model, state):
 
 
 def energy(model, state):
-    """Kinetic + gravitational + modal elastic energy (J); the trees here have no joint springs."""
+    """Kinetic + gravitational + elastic energy (J) of ``invariants``, whose elastic part must be
+    the modal bodies' r^T K r / 2 plus the joints' springs q^T K q / 2, computed here."""
     inv = softloco.invariants(model, state)
-    return inv.kinetic_energy + inv.potential_energy + modal_elastic_energy(model, state)
+    springs = sum(0.5 * state.q[s:s + d] @ model.joint_stiffness[s:s + d, :d] @ state.q[s:s + d]
+                  for s, d in zip(model.v_start[1:], model.joint_dof[1:], strict=True))
+    assert inv.elastic_energy == pytest.approx(modal_elastic_energy(model, state) + springs,
+                                               rel=1e-13)
+    return inv.kinetic_energy + inv.potential_energy + inv.elastic_energy
 
 
 def along_flow(function, state, result, step=1e-5):
@@ -515,13 +520,10 @@ def test_momentum_rate_and_power_identities(model):
                           result)
         assert np.linalg.norm(rate - expected) < 1e-9 * np.linalg.norm(expected), (rate, expected)
 
-        def total_energy(s):
-            return energy(model, s) + softloco.bodies.elastic_energy(model, s)
-
         power = (result.joint_torque @ state.dq
                  + sum(kin.body_twist[j] @ wrench[j] for j in range(model.nb))
                  - modal_dissipation(model, state) - joint_dissipation(model, state))
-        rate = along_flow(total_energy, state, result)
+        rate = along_flow(lambda s: energy(model, s), state, result)
         scale = abs(result.joint_torque @ state.dq) + modal_dissipation(model, state) + sum(
             abs(kin.body_twist[j] @ wrench[j]) for j in range(model.nb))
         assert abs(rate - power) < 1e-9 * scale, (rate, power, scale)

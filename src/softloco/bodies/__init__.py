@@ -11,6 +11,7 @@ from softloco.bodies.modes import (
 )
 from softloco.bodies.readout import (
     BeamShape,
+    beam_root_frame,
     beam_shape,
     beam_strains,
     elastic_energy,
@@ -21,6 +22,6 @@ from softloco.bodies.sections import CircularSection, EllipticSection
 __all__ = [
     "STRAIN_NAMES", "STRAIN_PRESETS", "Beam", "BeamLayout", "BeamShape", "CantileverModes",
     "CircularSection", "EllipticSection", "FloatingFrame", "GeometricallyExact", "NumericalModes",
-    "RitzPolynomials", "TabulatedModes", "beam_shape", "beam_strains", "elastic_energy",
+    "RitzPolynomials", "TabulatedModes", "beam_root_frame", "beam_shape", "beam_strains", "elastic_energy",
     "internal_wrench",
 ]

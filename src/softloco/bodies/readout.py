@@ -6,9 +6,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from softloco.bodies.beam import STRAIGHT
-from softloco.dynamics.kinematics import forward_kinematics
+from softloco.dynamics.kinematics import forward_kinematics, invariants
 from softloco.errors import ModelError, field_error
-from softloco.spatial.lie import exp_se3
+from softloco.spatial.lie import exp_se3, exp_so3
 
 
 @dataclass(frozen=True)
@@ -22,18 +22,73 @@ class BeamShape:
 
 
 def beam_shape(model, state, beam, X=None):
-    """Shape of ``beam`` in ``state`` at abscissae ``X`` (default: every node and the tip).
+    """Shape of ``beam`` in ``state`` at abscissae ``X`` (n,) m, for either discretization: the
+    one readout of section poses that scenarios, plots and loads share.
 
-    Each segment is rigid and straight, so the frame at X in segment k is
-    ``g_k @ translation((X - X_k) e1)``.
+    Geometrically exact beams: each segment is rigid and straight, so the frame at X in segment
+    k is ``g_k @ translation((X - X_k) e1)``; X defaults to every node and the tip.
+    Floating-frame beams (a modal body named ``beam``): the frame at X is
+    ``g @ h(X)``, ``h = [[exp((Phi_r(X) r)^), X e1 + Phi_d(X) r], [0, 1]]`` (the section
+    kinematics of the dynamics); X defaults to 21 evenly spaced sections.
     """
-    layout = model.beam_layout(beam)
-    n = len(layout.segment_bodies)
-    X = np.append(np.arange(n) * layout.h, layout.beam.length) if X is None else np.atleast_1d(
-        np.asarray(X, dtype=float))
-    if np.any(X < 0.0) or np.any(X > layout.beam.length * (1 + 1e-12)):
-        raise field_error(ModelError, "X", X.tolist(), f"must lie in [0, {layout.beam.length}]")
+    modal = _modal_body_index(model, beam)
+    if modal is not None:
+        length = model.modal_bodies[modal].length
+        default = np.linspace(0.0, length, 21)
+    else:
+        layout = model.beam_layout(beam)
+        length = layout.beam.length
+        default = np.append(np.arange(len(layout.segment_bodies)) * layout.h, length)
+    X = default if X is None else np.atleast_1d(np.asarray(X, dtype=float))
+    if X.ndim != 1 or not np.all(np.isfinite(X)) or np.any(X < 0.0) \
+            or np.any(X > length * (1 + 1e-12)):
+        raise field_error(ModelError, "X", X.tolist(), f"must lie in [0, {length}]")
     poses = forward_kinematics(model, state).body_pose
+    frames = (_modal_section_frames(model, state, modal, poses[modal], X) if modal is not None
+              else _segment_section_frames(layout, model, poses, X))
+    return BeamShape(X, frames[:, :3, 3].copy(), frames)
+
+
+def beam_root_frame(model, state, beam):
+    """World frame (4, 4) of ``beam``'s root clamp: its parent's frame at the beam's placement
+    (the section at X = 0 before any strain: a geometrically exact beam's root node carries
+    the deformation of [0, h/2], a modal body's clamped modes none)."""
+    modal = _modal_body_index(model, beam)
+    first = (modal if modal is not None
+             else model.body_index(model.beam_layout(beam).segment_bodies[0]))
+    poses = forward_kinematics(model, state).body_pose
+    if model.parent[first] < 0:
+        raise field_error(ModelError, "beam", beam, "is the free reference body: it has no clamp")
+    return poses[model.parent[first]] @ model.joint_placement[first]
+
+
+def _modal_body_index(model, beam):
+    """Index of the modal body called ``beam``, None for a geometrically exact beam."""
+    if beam in model.beams:
+        return None
+    j = model.body_index(beam)
+    if j not in model.modal_bodies:
+        names = list(model.beams) + [model.body_names[k] for k in model.modal_bodies]
+        raise field_error(ModelError, "beam", beam, f"not a beam of the model {names}")
+    return j
+
+
+def _modal_section_frames(model, state, j, pose, X):
+    body = model.modal_bodies[j]
+    modes = model.joint_slice(f"{model.body_names[j]}.modes")
+    r = state.q[modes]
+    Phi_d, Phi_r = body.basis.evaluate(X)[:2]
+    frames = np.empty((X.size, 4, 4))
+    for n in range(X.size):
+        h = np.eye(4)
+        h[:3, :3] = exp_so3(Phi_r[n] @ r)
+        h[:3, 3] = Phi_d[n] @ r
+        h[0, 3] += X[n]
+        frames[n] = pose @ h
+    return frames
+
+
+def _segment_section_frames(layout, model, poses, X):
     bodies = np.array([model.body_index(name) for name in layout.segment_bodies])
     k, offset = layout.segment_of(X)
     frames = poses[bodies[k]].copy()
@@ -42,7 +97,7 @@ def beam_shape(model, state, beam, X=None):
         # a free tip has no joint: its last half segment keeps the rest strain of [l - h/2, l]
         tip = np.isclose(X, layout.beam.length, rtol=0.0, atol=1e-12 * layout.beam.length)
         frames[tip] = frames[tip] @ exp_se3(_free_tip_rest_twist(layout))
-    return BeamShape(X, frames[:, :3, 3].copy(), frames)
+    return frames
 
 
 def _free_tip_rest_twist(layout):
@@ -91,11 +146,7 @@ def internal_wrench(model, result, beam):
 
 
 def elastic_energy(model, state):
-    """Elastic energy of every passive joint spring, ``sum_j q_j^T K_j q_j / 2``, J."""
-    energy = 0.0
-    for j in range(1, model.nb):
-        s, d = model.v_start[j], model.joint_dof[j]
-        if d:
-            q = state.q[s:s + d]
-            energy += 0.5 * q @ model.joint_stiffness[s:s + d, :d] @ q
-    return float(energy)
+    """Elastic energy, J: the joints' passive springs ``sum_j q_j^T K_j q_j / 2`` (a beam's
+    strain energy) and the modes of floating-frame bodies ``r^T K r / 2``
+    (:attr:`~softloco.dynamics.kinematics.Invariants.elastic_energy`)."""
+    return invariants(model, state).elastic_energy

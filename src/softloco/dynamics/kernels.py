@@ -1,17 +1,19 @@
 """Compiled kernels of the mixed Newton-Euler algorithm (the paper's Appendix 3) on rigid trees.
 
-The three recursions are written in the spatial (world) frame: every twist, wrench and inertia
-of body j is expressed at the world origin with world axes. This is the algorithm of the paper's
-body-frame form (eqs. 51-73, with Ad_{g_j,i} moving quantities between neighbours); the world
-form only changes where the change of frame happens. The paper's ``M_i^+ += Ad^T Upsilon Ad``
-(eq. 62) becomes a plain sum, because parent and child quantities already share a frame, and
-each body inertia is moved to the world once, in the first recursion. Pinocchio's ABA makes the
-same choice (docs/design.md has the measured gain).
+The three recursions are written in world axes: every twist, wrench and inertia of body j is
+expressed with world axes about the body's own origin p_j (the base at the world origin). This
+is the algorithm of the paper's body-frame form (eqs. 51-73, with Ad_{g_j,i} moving quantities
+between neighbours); world axes only change where the change of frame happens. The paper's
+``M_i^+ += Ad^T Upsilon Ad`` (eq. 62) becomes a translation of the child's quantities over the
+arm p_j - p_i, and each body inertia is rotated to world axes once, in the first recursion.
+Every inertia is kept exactly symmetric, and quantities about each body's origin rather than a
+common one keep slender bodies' digits (docs/design.md has the measurements).
 
-Symbols (world frame unless said otherwise)
--------------------------------------------
-V_j (6,)       spatial twist, = Ad(g_j) eta_j with eta_j the body twist [v; w]
-S_j (6, d)     joint motion subspace, = Ad(g_j) S_local (stored as d rows of S (nv, 6))
+Symbols (world axes, about the body origin p_j, unless said otherwise)
+----------------------------------------------------------------------
+R_j            rotation of g_j; ``frames[j]`` is g_j with its translation set to zero
+V_j (6,)       twist, = Ad(R_j) eta_j with eta_j the body twist [v; w]
+S_j (6, d)     joint motion subspace, = Ad(R_j) S_local (stored as d rows of S (nv, 6))
 c_j (6,)       velocity-product acceleration nu_j of eq. 55
 IA_j (6, 6)    articulated inertia M_j^+ (eqs. 56-65)
 pA_j (6,)      articulated bias wrench, = -F_j^+ of the paper
@@ -40,9 +42,9 @@ from softloco.spatial.action import (
     inertia_in_frame_into,
     matvec6_into,
     rigid_inertia_in_frame_into,
-    shift_inertia_into,
+    shift_inertia_add_into,
     shift_twist_into,
-    shift_wrench_into,
+    shift_wrench_add_into,
     symmetrize,
 )
 from softloco.spatial.lie import Ad_inv, exp_se3, tangent_se3, tangent_se3_dot
@@ -252,24 +254,18 @@ def _move_to_body_origins(joint_dof, v_start, modal, poses, V, S, c, S_tip, c_ti
     """
     nb = poses.shape[0]
     frames = poses.copy()
-    moved = np.empty(6)
     for j in range(nb):
         p = poses[j, :3, 3]
         frames[j, :3, 3] = 0.0
-        shift_twist_into(V[j], p, moved)
-        V[j] = moved
-        shift_twist_into(c[j], p, moved)
-        c[j] = moved
+        shift_twist_into(V[j], p, V[j])
+        shift_twist_into(c[j], p, c[j])
         for k in range(joint_dof[j]):
-            shift_twist_into(S[v_start[j] + k], p, moved)
-            S[v_start[j] + k] = moved
+            shift_twist_into(S[v_start[j] + k], p, S[v_start[j] + k])
         if modal is not None:
             for k in range(modal[0][j, 0]):
-                shift_twist_into(S_tip[j, :, k], p, moved)
-                S_tip[j, :, k] = moved
+                shift_twist_into(S_tip[j, :, k], p, S_tip[j, :, k])
             if modal[0][j, 0] > 0:
-                shift_twist_into(c_tip[j], p, moved)
-                c_tip[j] = moved
+                shift_twist_into(c_tip[j], p, c_tip[j])
     return frames
 
 
@@ -345,8 +341,10 @@ def _joint_space_inertia(S, U, s, d, D):
             for r in range(6):
                 value += S[s + a, r] * U[s + b, r]
             D[a, b] = D[b, a] = value
-        if D[a, a] < smallest * magnitude:
-            smallest = D[a, a] / magnitude
+        if magnitude > 0.0:
+            smallest = min(smallest, D[a, a] / magnitude)
+        elif magnitude == 0.0:       # nothing moves along this degree of freedom (NaN: skip)
+            smallest = 0.0
     return smallest
 
 
@@ -552,16 +550,16 @@ def mixed_dynamics_kernel(
         # accumulate on the parent, moved from p_j to p_i (eqs. 62-66)
         for r in range(3):
             arm[r] = poses[j, r, 3] - poses[i, r, 3]
-        shift_inertia_into(Ia, arm, Ia_parent)
-        shift_wrench_into(pa, arm, pa_parent)
-        for r in range(6):
-            pA[i, r] += pa_parent[r]
-            for col in range(6):
-                IA[i, r, col] += Ia_parent[r, col]
         if modal is not None:
-            if modal[0][i, 0] > 0:
+            if modal[0][i, 0] > 0:      # the child hangs at the tip of a modal parent
+                Ia_parent[:] = 0.0
+                pa_parent[:] = 0.0
+                shift_inertia_add_into(Ia, arm, Ia_parent)
+                shift_wrench_add_into(pa, arm, pa_parent)
                 _accumulate_on_tip(modal[0][i, 0], Ia_parent, pa_parent, S_tip[i], c_tip[i],
                                    IA[i], pA[i], Mc[i], m_A[i], e_A[i])
+        shift_inertia_add_into(Ia, arm, IA[i])
+        shift_wrench_add_into(pa, arm, pA[i])
 
     # Locomotion model (eq. 22): M_0^+ A_0 = F_0^+ = -pA_0, unless the base motion is imposed.
     A = np.empty((nb, 6))

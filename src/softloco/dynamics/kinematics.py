@@ -1,5 +1,5 @@
 """Kinematics and invariants of a free-floating tree: poses, twists, centre of mass, momentum,
-kinetic and potential energy."""
+kinetic, potential and elastic energy."""
 
 from dataclasses import dataclass
 
@@ -11,6 +11,7 @@ from softloco.dynamics.modal import modal_terms, section_motion
 from softloco.spatial.action import (
     Ad_inv_transpose_wrench_into,
     Ad_inv_twist_into,
+    matvec6_into,
     rigid_inertia_in_frame_into,
 )
 from softloco.state import check_state_for
@@ -48,30 +49,67 @@ def forward_kinematics(model, state):
 
 
 @numba.njit(cache=True)
-def _invariants(poses, V, body_mass, body_com, body_rotational_inertia, gravity):
+def system_invariants(parent, joint_kind, joint_placement, joint_basis, joint_offset, joint_dof,
+                      v_start, modal, joint_stiffness, joint_damping, body_mass, body_com,
+                      body_rotational_inertia, gravity, base_pose, base_twist, q, dq):
+    """Whole-system invariants at one state, every kind of body included: the one
+    implementation behind :func:`invariants`, the series that runs record and their divergence
+    checks.
+
+    Takes ``model.kernel_arrays`` and the state. Returns the spatial momentum (6,) (world axes,
+    about the world origin, ``[kg m/s; kg m^2/s]``), the first moment of mass (3,) (kg m), the
+    kinetic energy, the gravitational potential energy ``-g . first moment`` and the elastic
+    energy (J): ``1/2 q^T K q`` of the joints' passive springs (beam strain joints included)
+    plus ``1/2 r^T K r`` of the modal bodies' modes.
+    """
+    poses, V = tree_kinematics(parent, joint_kind, joint_placement, joint_basis, joint_offset,
+                               joint_dof, v_start, modal, base_pose, base_twist, q, dq)[:2]
     momentum = np.zeros(6)
     first_moment = np.zeros(3)
     kinetic = 0.0
     inertia = np.empty((6, 6))
+    h = np.empty(6)
     for j in range(poses.shape[0]):
+        if modal is not None:
+            if modal[0][j, 0] > 0:
+                continue                  # modal bodies: _modal_invariants below
         rigid_inertia_in_frame_into(poses[j], body_mass[j], body_com[j],
                                     body_rotational_inertia[j], inertia)
-        h = inertia @ V[j]
-        momentum += h
-        kinetic += 0.5 * V[j] @ h
-        first_moment += body_mass[j] * (poses[j, :3, :3] @ body_com[j] + poses[j, :3, 3])
-    potential = -gravity @ first_moment
-    return momentum, first_moment, kinetic, potential
+        matvec6_into(inertia, V[j], h)
+        for r in range(6):
+            momentum[r] += h[r]
+            kinetic += 0.5 * V[j, r] * h[r]
+        for r in range(3):
+            first_moment[r] += body_mass[j] * (poses[j, r, 0] * body_com[j, 0]
+                                               + poses[j, r, 1] * body_com[j, 1]
+                                               + poses[j, r, 2] * body_com[j, 2] + poses[j, r, 3])
+    elastic = 0.0
+    for j in range(poses.shape[0]):
+        s = v_start[j]
+        for a in range(joint_dof[j]):
+            for b in range(joint_dof[j]):
+                elastic += 0.5 * q[s + a] * joint_stiffness[s + a, b] * q[s + b]
+    if modal is not None:
+        modal_momentum, modal_moment, modal_kinetic, modal_elastic = _modal_invariants(
+            modal[0], modal[3], modal[4], modal[5], modal[6], poses, V, q, dq)
+        momentum += modal_momentum
+        first_moment += modal_moment
+        kinetic += modal_kinetic
+        elastic += modal_elastic
+    potential = -(gravity[0] * first_moment[0] + gravity[1] * first_moment[1]
+                  + gravity[2] * first_moment[2])
+    return momentum, first_moment, kinetic, potential, elastic
 
 
 @numba.njit(cache=True)
 def _modal_invariants(modal_index, modal_point_scalars, modal_point_inertia, modal_point_shapes,
-                      poses, V, q, dq):
-    """Momentum (6,), first moment of mass (3,) and kinetic energy of the modal bodies, from
-    their generalized inertia (eq. 17) and the sections' positions."""
+                      modal_stiffness, poses, V, q, dq):
+    """Momentum (6,), first moment of mass (3,), kinetic and elastic energy of the modal bodies,
+    from their generalized inertia (eq. 17), the sections' positions and the modal stiffness."""
     momentum = np.zeros(6)
     first_moment = np.zeros(3)
     kinetic = 0.0
+    elastic = 0.0
     eta = np.empty(6)
     zero = np.zeros(3)
     for j in range(modal_index.shape[0]):
@@ -79,6 +117,7 @@ def _modal_invariants(modal_index, modal_point_scalars, modal_point_inertia, mod
         if ne == 0:
             continue
         r, dr = q[start:start + ne], dq[start:start + ne]
+        elastic += 0.5 * r @ (np.ascontiguousarray(modal_stiffness[j, :ne, :ne]) @ r)
         Ad_inv_twist_into(poses[j], V[j], eta)
         scalars = modal_point_scalars[first:first + count]
         shapes = modal_point_shapes[first:first + count]
@@ -92,8 +131,10 @@ def _modal_invariants(modal_index, modal_point_scalars, modal_point_inertia, mod
         for p in range(count):
             h_p, _, _ = section_motion(scalars[p, 0], shapes[p, 0], shapes[p, 1], ne, r, dr)
             mass = scalars[p, 1] * modal_point_inertia[first + p, 0, 0]
-            first_moment += mass * (poses[j, :3, :3] @ h_p[:3, 3] + poses[j, :3, 3])
-    return momentum, first_moment, kinetic
+            for k in range(3):
+                first_moment[k] += mass * (poses[j, k, 0] * h_p[0, 3] + poses[j, k, 1] * h_p[1, 3]
+                                           + poses[j, k, 2] * h_p[2, 3] + poses[j, k, 3])
+    return momentum, first_moment, kinetic, elastic
 
 
 @dataclass(frozen=True)
@@ -107,34 +148,29 @@ class Invariants:
     center_of_mass : (3,) array
         World position of the centre of mass, m.
     kinetic_energy : float
-        J.
+        J, floating-frame bodies' deformation included.
     potential_energy : float
         Gravitational potential energy ``-m g . c`` relative to the world origin, J.
+    elastic_energy : float
+        Energy stored in the joints' passive springs (beam strain joints: the beam's strain
+        energy) and in the modes of floating-frame bodies, J.
     """
 
     spatial_momentum: np.ndarray
     center_of_mass: np.ndarray
     kinetic_energy: float
     potential_energy: float
+    elastic_energy: float
 
 
 def invariants(model, state):
-    """Spatial momentum, centre of mass, kinetic and potential energy; see :class:`Invariants`."""
-    poses, V, _, _ = _kinematics_arrays(model, state)
-    rigid = np.array([j not in model.modal_bodies for j in range(model.nb)])
-    momentum, first_moment, kinetic, potential = _invariants(
-        poses[rigid], V[rigid], model.body_mass[rigid], model.body_com[rigid],
-        model.body_rotational_inertia[rigid], model.gravity,
-    )
-    if model.modal_bodies:
-        modal_momentum, modal_moment, modal_kinetic = _modal_invariants(
-            model.modal_index, model.modal_point_scalars, model.modal_point_inertia,
-            model.modal_point_shapes, poses, V, state.q, state.dq,
-        )
-        momentum, first_moment = momentum + modal_momentum, first_moment + modal_moment
-        kinetic += modal_kinetic
-        potential = -model.gravity @ first_moment
-    return Invariants(momentum, first_moment / model.total_mass, float(kinetic), float(potential))
+    """Spatial momentum, centre of mass, kinetic, potential and elastic energy; see
+    :class:`Invariants`."""
+    check_state_for(model, state)
+    momentum, first_moment, kinetic, potential, elastic = system_invariants(
+        *model.kernel_arrays, state.base_pose, state.base_twist, state.q, state.dq)
+    return Invariants(momentum, first_moment / model.total_mass, float(kinetic),
+                      float(potential), float(elastic))
 
 
 def center_of_mass(model, state):

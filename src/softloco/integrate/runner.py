@@ -371,12 +371,9 @@ def simulate(model, initial_state, duration, *, method="dop853", rtol=1e-6, atol
         if not callable(getattr(load, "wrenches", None)):
             raise field_error(StateError, "loads", load, "each load needs a wrenches() method")
     python = PythonInputs(model, compiled.python_laws, compiled.python_torques, loads)
-    system = RunSystem(model.kernel_arrays, model.kinematics_arrays,
-                       (model.body_mass, model.body_com, model.body_rotational_inertia,
-                        model.gravity), (model.joint_dof, model.v_start, model.joint_stiffness),
-                       compiled.table, compiled.imposed, bool(fixed_base),
-                       len(compiled.python_laws), bool(loads or compiled.python_torques),
-                       model.nq, model.nv)
+    system = RunSystem(model.kernel_arrays, model.kinematics_arrays, compiled.table,
+                       compiled.imposed, bool(fixed_base), len(compiled.python_laws),
+                       bool(loads or compiled.python_torques), model.nq, model.nv)
     settings = _settings(model, system, duration, method, rtol, atol, dt, adaptive, max_step,
                          min_step, max_energy, max_strain)
     if checkpoint_every is not None and output is None:

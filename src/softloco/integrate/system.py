@@ -35,7 +35,7 @@ import numba
 import numpy as np
 
 from softloco.dynamics.kernels import mixed_dynamics_kernel, tree_kinematics
-from softloco.dynamics.kinematics import _invariants
+from softloco.dynamics.kinematics import system_invariants
 from softloco.integrate.laws import (
     apply_motions,
     evaluate_python_laws,
@@ -55,8 +55,6 @@ class RunSystem(NamedTuple):
 
     kernel : tuple          ``model.kernel_arrays`` (what the dynamics kernel reads).
     kinematics : tuple      ``model.kinematics_arrays`` (what the kinematics kernel reads).
-    inertia : tuple         ``(body_mass, body_com, body_rotational_inertia, gravity)``.
-    springs : tuple         ``(joint_dof, v_start, joint_stiffness)``.
     laws : LawTable         compiled motion and torque laws.
     imposed : (nv,) bool    coordinates whose motion is imposed.
     fixed_base : bool       True: d eta_0/dt = 0 (a clamp, or a uniformly moving base).
@@ -67,8 +65,6 @@ class RunSystem(NamedTuple):
 
     kernel: tuple
     kinematics: tuple
-    inertia: tuple
-    springs: tuple
     laws: tuple
     imposed: np.ndarray
     fixed_base: bool
@@ -218,17 +214,8 @@ def derivative(system, t, anchor, y, out):
 
 @numba.njit(cache=True)
 def energies(system, base_pose, base_twist, q, dq):
-    """Spatial momentum (6,) world frame, kinetic, gravitational and elastic energy (J).
-
-    Elastic energy is that of the joints' passive springs, ``1/2 q^T K q`` (model stiffness).
-    """
-    poses, V = tree_motion(system.kinematics, base_pose, base_twist, q, dq)
-    momentum, _, kinetic, potential = _invariants(poses, V, *system.inertia)
-    joint_dof, v_start, stiffness = system.springs
-    elastic = 0.0
-    for j in range(joint_dof.shape[0]):
-        s = v_start[j]
-        for a in range(joint_dof[j]):
-            for b in range(joint_dof[j]):
-                elastic += 0.5 * q[s + a] * stiffness[s + a, b] * q[s + b]
+    """Spatial momentum (6,) world frame, kinetic, gravitational and elastic energy (J) of
+    :func:`~softloco.dynamics.kinematics.system_invariants` (modal bodies included)."""
+    momentum, _, kinetic, potential, elastic = system_invariants(*system.kernel, base_pose,
+                                                                 base_twist, q, dq)
     return momentum, kinetic, potential, elastic

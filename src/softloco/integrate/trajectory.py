@@ -42,7 +42,7 @@ SERIES = {
                                              "world origin"),
     "kinetic_energy": ("J", "(ns,)"),
     "potential_energy": ("J", "(ns,) gravity, relative to the world origin"),
-    "elastic_energy": ("J", "(ns,) 1/2 q^T K q of the joints' passive springs"),
+    "elastic_energy": ("J", "(ns,) joints' passive springs 1/2 q^T K q and modes 1/2 r^T K r"),
 }
 
 

@@ -25,9 +25,7 @@ from dataclasses import asdict, dataclass, replace
 import numpy as np
 
 from softloco.bodies import Beam, CantileverModes, CircularSection, FloatingFrame, GeometricallyExact
-from softloco.bodies.readout import beam_shape
-from softloco.dynamics.kinematics import forward_kinematics
-from softloco.dynamics.modal import section_motion
+from softloco.bodies.readout import beam_root_frame, beam_shape
 from softloco.errors import ModelError, field_error
 from softloco.integrate import Harmonic, simulate
 from softloco.loads.aerodynamics import QuasiSteadyAerodynamics
@@ -187,33 +185,19 @@ def aerodynamic_loads(p, coefficients="paper", rotational=False, added_mass=Fals
 
 
 def tip_twist(model, trajectory, wing):
-    """Twist angle (ns,) rad of the wing's tip section about the span, relative to its root."""
-    if wing not in model.beams:                         # a floating-frame (modal) wing
-        j = model.body_index(wing)
-        out = np.empty(len(trajectory))
-        ne, start = model.modal_index[j, :2]
-        shapes = model.modal_tip_shapes[j]
-        for i in range(len(trajectory)):
-            h, _, _ = section_motion(model.modal_length[j], shapes[0], shapes[1], ne,
-                                     trajectory.q[i, start:start + ne], np.zeros(ne))
-            out[i] = math.atan2(h[2, 1], h[1, 1])
-        return out
-    # twist-only strain joints about the common span axis: the angles (strain x node length) add
-    layout = model.beam_layout(wing)
-    return sum(trajectory.q[:, model.joint_slice(joint)][:, 0] * length
-               for joint, length in zip(layout.joint_names, layout.joint_lengths, strict=True))
+    """Twist angle (ns,) rad of the wing's tip section about the span, relative to its root
+    clamp (either wing model, from :func:`~softloco.bodies.beam_shape`), unwrapped in time."""
+    angles = np.empty(len(trajectory))
+    for i in range(len(trajectory)):
+        state = trajectory.state(i)
+        tip = beam_shape(model, state, wing).frames[-1]           # the last section is the tip
+        R = beam_root_frame(model, state, wing)[:3, :3].T @ tip[:3, :3]
+        angles[i] = math.atan2(R[2, 1], R[1, 1])
+    return np.unwrap(angles)
 
 
 def section_frames(model, state, wing, X):
     """World frames (n, 4, 4) of the wing's leading-edge sections at span abscissae X (n,) m."""
-    if wing not in model.beams:                         # a floating-frame (modal) wing
-        poses = forward_kinematics(model, state).body_pose
-        j = model.body_index(wing)
-        ne, start = model.modal_index[j, :2]
-        Phi_d, Phi_r = model.modal_bodies[j].basis.evaluate(X)[:2]
-        r = state.q[start:start + ne]
-        return np.stack([poses[j] @ section_motion(x, d, w, ne, r, np.zeros(ne))[0]
-                         for x, d, w in zip(X, Phi_d, Phi_r, strict=True)])
     return beam_shape(model, state, wing, X).frames
 
 

@@ -159,7 +159,7 @@ def symmetrize(A, n):
 @numba.njit(cache=True, inline="always")
 def shift_twist_into(x, d, out):
     """out = the twist x (6,) given at a point P, expressed at the point P + d (same axes):
-    (v + w x d, w)."""
+    (v + w x d, w). ``out`` may be ``x`` (in place)."""
     out[0] = x[0] + x[4] * d[2] - x[5] * d[1]
     out[1] = x[1] + x[5] * d[0] - x[3] * d[2]
     out[2] = x[2] + x[3] * d[1] - x[4] * d[0]
@@ -167,40 +167,46 @@ def shift_twist_into(x, d, out):
 
 
 @numba.njit(cache=True, inline="always")
-def shift_wrench_into(f, d, out):
-    """out = the wrench f (6,) given about the point P + d, taken about the point P (same
+def shift_wrench_add_into(f, d, out):
+    """out += the wrench f (6,) given about the point P + d, taken about the point P (same
     axes): (f, m + d x f)."""
-    out[0], out[1], out[2] = f[0], f[1], f[2]
-    out[3] = f[3] + d[1] * f[2] - d[2] * f[1]
-    out[4] = f[4] + d[2] * f[0] - d[0] * f[2]
-    out[5] = f[5] + d[0] * f[1] - d[1] * f[0]
+    out[0] += f[0]
+    out[1] += f[1]
+    out[2] += f[2]
+    out[3] += f[3] + d[1] * f[2] - d[2] * f[1]
+    out[4] += f[4] + d[2] * f[0] - d[0] * f[2]
+    out[5] += f[5] + d[0] * f[1] - d[1] * f[0]
 
 
 @numba.njit(cache=True, inline="always")
-def shift_inertia_into(inertia, d, out):
-    """out (6, 6) = X^T inertia X: a symmetric inertia given about the point P + d, taken about
+def _shifted_coupling_row(inertia, d, r):
+    """Row r (3-tuple) of E = B - A d^ for inertia = [[A, B], [B^T, C]]."""
+    a0, a1, a2 = inertia[r, 0], inertia[r, 1], inertia[r, 2]
+    return (inertia[r, 3] - (a1 * d[2] - a2 * d[1]), inertia[r, 4] - (a2 * d[0] - a0 * d[2]),
+            inertia[r, 5] - (a0 * d[1] - a1 * d[0]))
+
+
+@numba.njit(cache=True, inline="always")
+def shift_inertia_add_into(inertia, d, out):
+    """out (6, 6) += X^T inertia X: a symmetric inertia given about the point P + d, taken about
     the point P (same axes), X = ``[[I, -d^], [0, I]]`` the twist shift of
     :func:`shift_twist_into`. With inertia = [[A, B], [B^T, C]] (3x3 blocks) and
-    E = B - A d^: ``[[A, E], [E^T, C + d^ E - B^T d^]]``, exactly symmetric."""
+    E = B - A d^, the shifted inertia is ``[[A, E], [E^T, C + d^ E - B^T d^]]``; its lower
+    block is computed on one triangle, so a symmetric ``out`` stays exactly symmetric."""
+    E = (_shifted_coupling_row(inertia, d, 0), _shifted_coupling_row(inertia, d, 1),
+         _shifted_coupling_row(inertia, d, 2))
     for r in range(3):
-        a0, a1, a2 = inertia[r, 0], inertia[r, 1], inertia[r, 2]
-        out[r, 3] = inertia[r, 3] - (a1 * d[2] - a2 * d[1])        # E = B - A d^
-        out[r, 4] = inertia[r, 4] - (a2 * d[0] - a0 * d[2])
-        out[r, 5] = inertia[r, 5] - (a0 * d[1] - a1 * d[0])
         for col in range(3):
-            out[r, col] = inertia[r, col]
-    for col in range(3):
-        e0, e1, e2 = out[0, 3 + col], out[1, 3 + col], out[2, 3 + col]
-        out[3, 3 + col] = inertia[3, 3 + col] + d[1] * e2 - d[2] * e1     # C + d^ E
-        out[4, 3 + col] = inertia[4, 3 + col] + d[2] * e0 - d[0] * e2
-        out[5, 3 + col] = inertia[5, 3 + col] + d[0] * e1 - d[1] * e0
+            out[r, col] += inertia[r, col]
+            out[r, 3 + col] += E[r][col]
+            out[3 + col, r] += E[r][col]
     for r in range(3):
+        # row r of B^T d^ is (B[:, r] x d)^T; column col of d^ E is d x E[:, col]
         b0, b1, b2 = inertia[0, 3 + r], inertia[1, 3 + r], inertia[2, 3 + r]
-        out[3 + r, 3] -= b1 * d[2] - b2 * d[1]                             # - B^T d^
-        out[3 + r, 4] -= b2 * d[0] - b0 * d[2]
-        out[3 + r, 5] -= b0 * d[1] - b1 * d[0]
-        for col in range(3):
-            out[3 + col, r] = out[r, 3 + col]
-    for r in range(3, 6):
-        for col in range(r + 1, 6):
-            out[r, col] = out[col, r] = 0.5 * (out[r, col] + out[col, r])
+        Bd = (b1 * d[2] - b2 * d[1], b2 * d[0] - b0 * d[2], b0 * d[1] - b1 * d[0])
+        r1, r2 = (r + 1) % 3, (r + 2) % 3
+        for col in range(r, 3):
+            value = inertia[3 + r, 3 + col] + d[r1] * E[r2][col] - d[r2] * E[r1][col] - Bd[col]
+            out[3 + r, 3 + col] += value
+            if col != r:
+                out[3 + col, 3 + r] += value
