@@ -227,7 +227,7 @@ def _start(system, settings, carry, samples, records):
     while i < samples.times.shape[0] and samples.times[i] <= t:
         _sample(system, carry.anchor, y, i, samples, records)
         i += 1
-    carry.counters[C_SAMPLE] = i
+        carry.counters[C_SAMPLE] = i
 
 
 @numba.njit(cache=True, inline="always")
@@ -404,7 +404,7 @@ def _write_samples(system, settings, tab, carry, t, h, t_new, K, Z, y_new, dense
             explicit.dense_value(settings.method, dense, carry.y, x, value)
         _sample(system, carry.anchor, value, i, samples, records)
         i += 1
-    carry.counters[C_SAMPLE] = i
+        carry.counters[C_SAMPLE] = i
 
 
 @numba.njit(cache=True)
@@ -414,6 +414,11 @@ def advance(system, settings, tab, carry, work, samples, records, max_steps):
 
     ``carry.counters[C_STATUS]`` tells why it returned: still running (max_steps reached),
     finished, or a ``STATUS_*`` divergence code with ``C_DETAIL``/``S_VALUE`` naming it.
+
+    ``carry.counters[C_SAMPLE]`` counts the samples written so far, updated after each one, so
+    that when a Python load or law raises inside a step, the samples written before it are
+    known. The rest of the carry is then half-updated: the caller restores the copy it took
+    before the call (:func:`softloco.integrate.runner._integrate`).
     """
     if carry.counters[C_STARTED] == 0:
         _start(system, settings, carry, samples, records)

@@ -257,21 +257,25 @@ class _Run:
         """Let the compiled driver take up to ``max_steps`` steps, then add load reports."""
         advance(self.system, self.settings, self.tab, self.carry, self.work,
                 self.samples, self.records, max_steps)
-        self.report_new_samples()
+        self.report_new_samples(int(self.carry.counters[C_SAMPLE]))
 
-    def report_new_samples(self):
-        """Call the loads' ``report`` at the samples written since the last call."""
-        start, stop = self.reported, int(self.carry.counters[C_SAMPLE])
+    def report_new_samples(self, stop):
+        """Call the loads' ``report`` at the samples ``reported`` to ``stop`` - 1; ``reported``
+        counts the samples whose reports are all in, so it stays exact if a report raises."""
         reporting = [load for load in self.python.loads if hasattr(load, "report")]
-        for i in range(start, stop) if reporting else ():
-            state = self.state(i)
-            kinematics = forward_kinematics(self.model, state)
-            for load in reporting:
-                values = load.report(self.samples.times[i], self.model, kinematics.body_pose,
-                                     kinematics.body_twist, state.q, state.dq)
-                for name, value in values.items():
-                    self.reports.setdefault(name, []).append(np.asarray(value, dtype=float))
-        self.reported = stop
+        for i in range(self.reported, stop):
+            if reporting:
+                self._report(i, reporting)
+            self.reported = i + 1
+
+    def _report(self, i, reporting):
+        state = self.state(i)
+        kinematics = forward_kinematics(self.model, state)
+        for load in reporting:
+            values = load.report(self.samples.times[i], self.model, kinematics.body_pose,
+                                 kinematics.body_twist, state.q, state.dq)
+            for name, value in values.items():
+                self.reports.setdefault(name, []).append(np.asarray(value, dtype=float))
 
     def state(self, i):
         """The :class:`State` of sample i (imposed coordinates from their laws)."""
@@ -443,6 +447,7 @@ def _integrate(run, progress, output, checkpoint_every):
     steps_per_chunk, last_checkpoint, shown = 16, time.perf_counter(), 0.0
     activate(run.python)
     with _Interrupt() as interrupt:
+        consistent = _copied(carry)
         try:
             while carry.counters[C_STATUS] == STATUS_RUNNING and not interrupt.requested:
                 start = time.perf_counter()
@@ -458,8 +463,9 @@ def _integrate(run, progress, output, checkpoint_every):
                         time.perf_counter() - last_checkpoint > checkpoint_every:
                     _write(run, output, "running", "")
                     last_checkpoint = time.perf_counter()
+                consistent = _copied(carry)
         except BaseException as error:
-            _keep_partial(run, output, error)
+            _keep_partial(run, consistent, output, error)
             raise
         finally:
             if bar is not None:
@@ -467,11 +473,32 @@ def _integrate(run, progress, output, checkpoint_every):
     return _finish(run, output, interrupt.requested)
 
 
-def _keep_partial(run, output, error):
-    trajectory = run.trajectory("diverged", f"stopped by {type(error).__name__}: {error}")
+def _copied(carry):
+    """A copy of the arrays of ``carry`` (a few KB; the Jacobian, (n, n), for Radau)."""
+    return tuple(array.copy() for array in carry)
+
+
+def _keep_partial(run, consistent, output, error):
+    """After ``error`` escaped a chunk: keep every sample written, put back the carry copied
+    before the chunk (``consistent``: a chunk that raised leaves it half-updated), attach the
+    trajectory to the error and write it with that checkpoint.
+
+    Resuming from it retakes the chunk's steps (the samples written again are the same), so it
+    gives the uninterrupted run.
+    """
+    written = int(run.carry.counters[C_SAMPLE])
+    for array, saved in zip(run.carry, consistent, strict=True):
+        array[...] = saved
+    try:
+        run.report_new_samples(written)
+    except BaseException as report_error:   # the samples reported before it are kept
+        error.add_note(f"softloco: a load's report() also failed: {report_error!r}")
+    last = run.samples.times[run.reported - 1] if run.reported else math.nan
+    trajectory = run.trajectory("diverged", f"stopped by {type(error).__name__} after "
+                                            f"t = {last:.9g} s: {error}")
+    error.trajectory = trajectory
     if output is not None:
         _write(run, output, trajectory.status, trajectory.message)
-    error.trajectory = trajectory
 
 
 def _write(run, output, status, message):

@@ -14,6 +14,7 @@ import h5py
 import numpy as np
 
 from softloco.errors import SoftlocoError, field_error
+from softloco.integrate.carry import C_SAMPLE
 from softloco.integrate.trajectory import SERIES, Statistics, Trajectory
 
 FORMAT = "softloco-result"
@@ -145,6 +146,10 @@ def read_checkpoint(path, run):
             getattr(run.carry, name)[...] = group[name][()]
         run.wall_time = float(group.attrs["wall_time"])
     k = len(trajectory)
+    if run.carry.counters[C_SAMPLE] > k:
+        raise field_error(SoftlocoError, "resume", str(path),
+                          f"inconsistent checkpoint: its integrator is past sample "
+                          f"{run.carry.counters[C_SAMPLE]} but the file keeps {k} samples")
     for name in run.records._fields:
         getattr(run.records, name)[:k] = getattr(trajectory, name)
     run.samples.pose[:k] = trajectory.base_pose
