@@ -21,7 +21,7 @@ from softloco.dynamics import (
     potential_energy,
     spatial_momentum,
 )
-from softloco.errors import ModelError, SoftlocoError, StateError
+from softloco.errors import ModelError, OutputError, SoftlocoError, StateError
 from softloco.integrate import DivergenceError, Trajectory, laws, simulate
 from softloco.io.results import load_result
 from softloco.io.urdf import load_urdf, loads_urdf
@@ -47,4 +47,4 @@ __all__ = [
     "forward_kinematics", "invariants", "inverse_dynamics", "kinetic_energy", "load_urdf", "loads_urdf",
     "mixed_dynamics", "potential_energy", "spatial_momentum", "translation",
 ]
-__all__ += ["DivergenceError", "Trajectory", "laws", "load_result", "simulate"]
+__all__ += ["DivergenceError", "OutputError", "Trajectory", "laws", "load_result", "simulate"]

@@ -55,3 +55,13 @@ class SingularInertiaError(DynamicsError):
             body, self.pivot_ratio,
             f"{what} is singular or indefinite (relative Cholesky pivot {self.pivot_ratio:.3g}): "
             "the bodies it moves have no inertia along some of its degrees of freedom")
+
+
+class OutputError(SoftlocoError):
+    """A result file cannot be written (or the ``output`` path is unfit for one).
+
+    ``trajectory`` holds the result that could not be saved (None when the path was refused
+    before the run).
+    """
+
+    trajectory = None

@@ -10,6 +10,10 @@ import numpy as np
 
 from softloco.errors import StateError, field_error
 
+#: largest block of memory (bytes) a request may make softloco allocate (samples of a run, a
+#: dataset of a result file); larger requests are refused before allocating
+MEMORY_LIMIT = 4 * 2**30
+
 
 def as_float_array(value, shape, field, error=StateError, copy=True):
     """Return ``value`` as a finite float64 array of ``shape`` or raise ``error`` naming ``field``.
@@ -88,3 +92,11 @@ def as_unit_vector(value, field, error=StateError):
     if norm == 0.0:
         raise field_error(error, field, value, "must be a non-zero vector")
     return vector / norm
+
+
+def check_allocation(nbytes, field, value, error=StateError):
+    """Raise ``error`` naming ``field`` if ``nbytes`` exceeds :data:`MEMORY_LIMIT`."""
+    if nbytes > MEMORY_LIMIT:
+        raise field_error(error, field, value,
+                          f"would allocate {nbytes / 2**30:.3g} GiB, more than the limit "
+                          f"softloco.validation.MEMORY_LIMIT = {MEMORY_LIMIT / 2**30:.3g} GiB")

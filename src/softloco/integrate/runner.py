@@ -11,7 +11,7 @@ import time
 import numpy as np
 
 from softloco.dynamics.kinematics import forward_kinematics
-from softloco.errors import SoftlocoError, StateError, field_error
+from softloco.errors import OutputError, SoftlocoError, StateError, field_error
 from softloco.integrate.carry import (
     C_DETAIL,
     C_NFEV,
@@ -43,9 +43,10 @@ from softloco.integrate.system import (
 )
 from softloco.integrate.tableaus import METHOD_RADAU, METHODS, ORDERS, tableau
 from softloco.integrate.trajectory import Statistics, Trajectory
+from softloco.io.results import check_output, write_checkpoint
 from softloco.model.model import Model
 from softloco.state import State, check_state_for
-from softloco.validation import as_number
+from softloco.validation import as_flag, as_number
 
 #: wall time a chunk of steps aims at between two returns to Python (progress, Ctrl-C), s
 CHUNK_SECONDS = 0.1
@@ -300,7 +301,7 @@ def simulate(model, initial_state, duration, *, method="dop853", rtol=1e-6, atol
              dt=None, adaptive=True, max_step=math.inf, min_step=None, samples=201,
              sample_times=None, motions=None, torques=None, loads=(), fixed_base=False,
              max_energy=None, max_strain=2.0 * math.pi, progress=None, output=None,
-             checkpoint_every=None, resume=False):
+             checkpoint_every=None, resume=False, overwrite=False):
     """Integrate ``model`` from ``initial_state`` over ``duration`` seconds.
 
     Parameters
@@ -344,13 +345,17 @@ def simulate(model, initial_state, duration, *, method="dop853", rtol=1e-6, atol
         Show a progress bar (tqdm) on stderr; default: only when stderr is a terminal.
     output : str or Path, optional
         HDF5 result file written at the end of the run, whatever its status
-        (docs/result-files.md); it includes a checkpoint of the integrator.
+        (docs/result-files.md); it includes a checkpoint of the integrator. Checked before the
+        run: its folder must exist and be writable, and an existing file there must be a
+        softloco result (anything else, or a link, FIFO or device, is refused).
     checkpoint_every : float, optional
         Also write ``output`` every ``checkpoint_every`` seconds of wall time.
     resume : bool
         Continue the run saved in ``output`` (a checkpoint of this very run: same model, laws,
         initial state and settings, which is checked) instead of starting afresh; the result is
         the one an uninterrupted run gives.
+    overwrite : bool
+        Replace whatever ``output`` names (a file other than a result, a link, a FIFO).
 
     Returns
     -------
@@ -363,6 +368,11 @@ def simulate(model, initial_state, duration, *, method="dop853", rtol=1e-6, atol
     DivergenceError
         The run diverged; the message names the time and the quantity, and the error carries
         the trajectory up to that time.
+    OutputError
+        ``output`` is unfit (before the run), or could not be written (after it: the error
+        carries the trajectory). Any other exception raised inside the run (by a load, a law,
+        Ctrl-C outside the main thread) carries the samples computed before it as
+        ``error.trajectory``, also written to ``output`` with a checkpoint to resume from.
     """
     if not isinstance(model, Model):
         raise field_error(StateError, "model", model, "must be a softloco Model")
@@ -386,6 +396,11 @@ def simulate(model, initial_state, duration, *, method="dop853", rtol=1e-6, atol
     if checkpoint_every is not None and output is None:
         raise field_error(StateError, "checkpoint_every", checkpoint_every,
                           "needs an output file to write to")
+    resume = as_flag(resume, "resume")
+    if resume and output is None:
+        raise field_error(StateError, "resume", True, "needs the output file to resume from")
+    if output is not None:
+        output = check_output(output, overwrite, resume)
     fingerprint = _fingerprint(model, compiled, initial_state, duration, times, settings,
                                fixed_base, loads)
     metadata = _metadata(model, compiled, initial_state, duration, times, settings, method,
@@ -409,8 +424,6 @@ def _load_initial_state(run, state):
 def _restore(run, output):
     from softloco.io.results import read_checkpoint
 
-    if output is None:
-        raise field_error(StateError, "resume", True, "needs the output file to resume from")
     read_checkpoint(output, run)
 
 
@@ -461,7 +474,7 @@ def _integrate(run, progress, output, checkpoint_every):
                     shown = carry.scalars[S_TIME]
                 if checkpoint_every is not None and \
                         time.perf_counter() - last_checkpoint > checkpoint_every:
-                    _write(run, output, "running", "")
+                    _save(run, output, run.trajectory("running"))
                     last_checkpoint = time.perf_counter()
                 consistent = _copied(carry)
         except BaseException as error:
@@ -497,14 +510,27 @@ def _keep_partial(run, consistent, output, error):
     trajectory = run.trajectory("diverged", f"stopped by {type(error).__name__} after "
                                             f"t = {last:.9g} s: {error}")
     error.trajectory = trajectory
-    if output is not None:
-        _write(run, output, trajectory.status, trajectory.message)
+    _save_noting_failure(run, output, trajectory, error)
 
 
-def _write(run, output, status, message):
-    from softloco.io.results import write_checkpoint
+def _save(run, output, trajectory):
+    """Write ``trajectory`` and the checkpoint of ``run`` to ``output`` (if any); an
+    :class:`OutputError` then carries the trajectory, so the result is never lost."""
+    if output is None:
+        return
+    try:
+        write_checkpoint(output, trajectory, run)
+    except OutputError as error:
+        error.trajectory = trajectory
+        raise
 
-    write_checkpoint(output, run.trajectory(status, message), run)
+
+def _save_noting_failure(run, output, trajectory, error):
+    """:func:`_save`, a failure to write becoming a note of ``error`` (raised next)."""
+    try:
+        _save(run, output, trajectory)
+    except OutputError as write_error:
+        error.add_note(f"softloco: {write_error}")
 
 
 def _finish(run, output, interrupted):
@@ -524,10 +550,9 @@ def _finish(run, output, interrupted):
         message = (f"simulation diverged at t = {t:.9g} s: {reason}; the {kept} samples up to "
                    f"t = {last:.9g} s are kept (DivergenceError.trajectory)")
         trajectory = run.trajectory("diverged", message)
-        if output is not None:
-            _write(run, output, trajectory.status, message)
-        raise DivergenceError(message, t, quantity, trajectory)
-    if output is not None:
-        _write(run, output, trajectory.status, trajectory.message)
+        error = DivergenceError(message, t, quantity, trajectory)
+        _save_noting_failure(run, output, trajectory, error)
+        raise error
+    _save(run, output, trajectory)
     return trajectory
 

@@ -87,11 +87,12 @@ class Trajectory:
         return State(self.base_pose[index], self.base_twist[index], self.q[index],
                      self.dq[index])
 
-    def save(self, path):
-        """Write the trajectory to an HDF5 file (layout: docs/result-files.md)."""
+    def save(self, path, overwrite=False):
+        """Write the trajectory to an HDF5 file (layout: docs/result-files.md); an existing file
+        that is not a softloco result is replaced only if ``overwrite``."""
         from softloco.io.results import save_result
 
-        return save_result(self, path)
+        return save_result(self, path, overwrite)
 
     def to_csv(self, path):
         """Write every time series (and load report) as CSV columns, one row per sample.

@@ -7,15 +7,19 @@ HDFView, h5py, MATLAB's h5read) reads the file without softloco.
 
 import json
 import os
+import re
+import stat
+import uuid
 from datetime import UTC, datetime
 from pathlib import Path
 
 import h5py
 import numpy as np
 
-from softloco.errors import SoftlocoError, field_error
+from softloco.errors import OutputError, SoftlocoError, field_error
 from softloco.integrate.carry import C_SAMPLE
 from softloco.integrate.trajectory import SERIES, Statistics, Trajectory
+from softloco.validation import as_flag
 
 FORMAT = "softloco-result"
 FORMAT_VERSION = 1
@@ -25,25 +29,105 @@ _CARRY = ("anchor", "y", "f", "scalars", "counters", "jac", "sol")
 _STRING = h5py.string_dtype()
 
 
-def save_result(trajectory, path):
-    """Write ``trajectory`` to the HDF5 file ``path`` (replaced atomically); returns the path."""
-    return _write(path, trajectory, None)
+def save_result(trajectory, path, overwrite=False):
+    """Write ``trajectory`` to the HDF5 file ``path`` (replaced atomically); returns the path.
+
+    An existing file at ``path`` is replaced only if it is a softloco result, or if
+    ``overwrite``; see :func:`check_output`."""
+    return _write(check_output(path, overwrite, field="path"), trajectory, None)
 
 
 def write_checkpoint(path, trajectory, run):
-    """Write ``trajectory`` and the integrator state of ``run`` (a resumable checkpoint)."""
-    return _write(path, trajectory, run)
+    """Write ``trajectory`` and the integrator state of ``run`` (a resumable checkpoint); the
+    path was checked by :func:`check_output` before the run."""
+    return _write(Path(path), trajectory, run)
+
+
+def check_output(path, overwrite=False, resume=False, field="output"):
+    """Return ``path`` as a Path fit for a result file, or raise :class:`OutputError` naming
+    ``field``.
+
+    Its folder must exist and be writable. An existing ``path`` must be a regular file holding
+    a softloco result: a directory is always refused; a symbolic link, a FIFO, a device or any
+    other file only unless ``overwrite``. With ``resume`` the file must exist.
+    """
+    as_flag(overwrite, "overwrite", OutputError)
+    if not isinstance(path, str | os.PathLike) or not str(path):
+        raise field_error(OutputError, field, path, "must be a file path (str or Path)")
+    path = Path(path)
+    folder = path.parent
+    if not folder.is_dir():
+        raise field_error(OutputError, field, str(path), f"its folder {str(folder)!r} does not exist")
+    if not os.access(folder, os.W_OK | os.X_OK):
+        raise field_error(OutputError, field, str(path), f"its folder {str(folder)!r} is not writable")
+    if not os.path.lexists(path):
+        if resume:
+            raise field_error(OutputError, field, str(path), "no result file to resume from")
+        return path
+    kind = _unfit_kind(path)
+    if kind == "a directory" or (kind and not overwrite):
+        raise field_error(OutputError, field, str(path),
+                          f"is {kind}, not a softloco result file"
+                          + ("" if kind == "a directory" else "; pass overwrite=True to replace it"))
+    return path
+
+
+def _unfit_kind(path):
+    """What the existing ``path`` is if not a softloco result file ("" if it is one)."""
+    mode = os.lstat(path).st_mode
+    if stat.S_ISLNK(mode):
+        return "a symbolic link"
+    if stat.S_ISDIR(mode):
+        return "a directory"
+    if not stat.S_ISREG(mode):
+        return "a FIFO, a device or a socket"
+    try:
+        with h5py.File(path, "r") as f:
+            if f.attrs.get("format") == FORMAT:
+                return ""
+    except Exception:   # noqa: BLE001 (any unreadable file is simply not a result file)
+        pass
+    return "a file"
 
 
 def _write(path, trajectory, run):
-    path = Path(path)
-    temporary = path.with_name(path.name + ".tmp")
-    with h5py.File(temporary, "w") as f:
-        _write_trajectory(f, trajectory)
-        if run is not None:
-            _write_checkpoint_group(f, run)
-    os.replace(temporary, path)
+    """Write to a new temporary file next to ``path``, then rename it onto ``path``; on any
+    failure remove the temporary file and raise :class:`OutputError` naming ``output``."""
+    temporary = path.with_name(f".{path.name}.{os.getpid()}.{uuid.uuid4().hex[:8]}.tmp")
+    try:
+        with h5py.File(temporary, "w-") as f:
+            _write_trajectory(f, trajectory)
+            if run is not None:
+                _write_checkpoint_group(f, run)
+        os.replace(temporary, path)
+    except Exception as error:
+        raise field_error(OutputError, "output", str(path),
+                          f"the result file could not be written ({type(error).__name__}: "
+                          f"{error})") from error
+    finally:
+        if os.path.lexists(temporary):
+            os.unlink(temporary)
+    _remove_stale_temporaries(path)
     return path
+
+
+def _remove_stale_temporaries(path):
+    """Remove the temporary files of ``path`` left by writers that no longer run (kill -9)."""
+    pattern = re.compile(rf"\.{re.escape(path.name)}\.(\d+)\.[0-9a-f]{{8}}\.tmp")
+    for entry in path.parent.iterdir():
+        match = pattern.fullmatch(entry.name)
+        if match and not _running(int(match.group(1))):
+            entry.unlink(missing_ok=True)
+
+
+def _running(pid):
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except OSError:     # exists, owned by another user
+        return True
+    return True
 
 
 def _write_trajectory(f, trajectory):

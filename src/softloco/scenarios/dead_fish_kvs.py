@@ -216,14 +216,14 @@ def metrics(p, trajectory, centre_line, vortices, settle=0.0):
 def run(parameters=None, duration=None, periods=5, vortices=True, segments=50, gauss_points=6,
         wake=True, flow_couple="derived", drag=False, friction_coefficient=0.01,
         form_coefficient=1.0, method="radau", rtol=1e-5, atol=1e-8, samples_per_period=40,
-        output=None, progress=None):
+        output=None, progress=None, overwrite=False):
     """Simulate the dead fish; returns a :class:`FishRun`.
 
     ``parameters``: a :class:`FishParameters` (default: the paper's with our surrogate profile);
     ``duration`` (s) defaults to ``periods`` vortex-passage periods (2 pi / omega_s = 0.437 s);
     ``vortices=False`` is the control run in the uniform stream; hydrodynamic options as
-    :class:`ElongatedBodyHydrodynamics` and :class:`ResistiveDrag`; integrator options as
-    :func:`softloco.simulate`.
+    :class:`ElongatedBodyHydrodynamics` and :class:`ResistiveDrag`; integrator, ``output`` and
+    ``overwrite`` options as :func:`softloco.simulate`.
     """
     p = FishParameters() if parameters is None else parameters
     if not isinstance(p, FishParameters):
@@ -236,7 +236,8 @@ def run(parameters=None, duration=None, periods=5, vortices=True, segments=50, g
     trajectory = simulate(model, State.at_rest(model), duration, method=method, rtol=rtol,
                           atol=atol, samples=samples,
                           loads=loads(p, flow, wake, flow_couple, drag, friction_coefficient,
-                                      form_coefficient), progress=progress, output=output)
+                                      form_coefficient), progress=progress, output=output,
+                          overwrite=overwrite)
     trajectory.metadata["scenario"] = {
         "name": "dead-fish-kvs", "vortices": vortices, "segments": segments,
         "gauss_points": gauss_points, "wake": wake, "flow_couple": flow_couple, "drag": drag,

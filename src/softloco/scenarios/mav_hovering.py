@@ -291,7 +291,8 @@ def metrics(p, model, trajectory, stroke, twist):
 
 def run(parameters="calibrated", duration=None, cycles=10, wing_model="ffa", segments=10,
         coefficients="paper", rotational=False, added_mass=False, tethered=False,
-        method="dopri5", rtol=1e-6, atol=1e-9, samples_per_cycle=40, output=None, progress=None):
+        method="dopri5", rtol=1e-6, atol=1e-9, samples_per_cycle=40, output=None, progress=None,
+        overwrite=False):
     """Simulate the hovering MAV; returns a :class:`MavRun`.
 
     ``parameters``: 'paper', 'calibrated' or a :class:`MavParameters`; ``duration`` (s) defaults
@@ -299,7 +300,7 @@ def run(parameters="calibrated", duration=None, cycles=10, wing_model="ffa", seg
     (``segments`` per wing); aerodynamic options as :class:`QuasiSteadyAerodynamics`;
     ``tethered`` holds the body still at its initial pose (a force-balance experiment); integrator
     options as :func:`softloco.simulate`; ``output`` an HDF5 result file (written even if the
-    run diverges).
+    run diverges; ``overwrite`` as :func:`softloco.simulate`).
     """
     p = parameter_set(parameters) if isinstance(parameters, str) else parameters
     if not isinstance(p, MavParameters):
@@ -313,7 +314,8 @@ def run(parameters="calibrated", duration=None, cycles=10, wing_model="ffa", seg
     trajectory = simulate(model, state, duration, method=method, rtol=rtol,
                           atol=atol, samples=samples, motions=stroke_laws(p),
                           loads=aerodynamic_loads(p, coefficients, rotational, added_mass),
-                          fixed_base=tethered, progress=progress, output=output)
+                          fixed_base=tethered, progress=progress, output=output,
+                          overwrite=overwrite)
     trajectory.metadata["scenario"] = {"name": "mav-hovering", "wing_model": wing_model,
                                        "coefficients": coefficients, "rotational": rotational,
                                        "tethered": tethered,
