@@ -1,5 +1,6 @@
 """The state of a mobile multibody system: plain data, validated once at construction."""
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -49,11 +50,27 @@ class State:
         )
 
     def check(self, model):
-        """Raise :class:`StateError` unless the state's sizes fit ``model``."""
+        """Raise :class:`StateError` unless the state's sizes fit ``model`` and its entries are
+        still finite."""
         if self.q.shape != (model.nq,):
             raise field_error(StateError, "q", self.q.tolist(), f"must have shape ({model.nq},)")
         if self.dq.shape != (model.nv,):
             raise field_error(StateError, "dq", self.dq.tolist(), f"must have shape ({model.nv},)")
+        self.check_finite()
+
+    def check_finite(self):
+        """Raise :class:`StateError` naming the array if a NaN or an inf was written into one
+        after construction (one dot product per array, about 1.5 us in all)."""
+        pose = self.base_pose.ravel()
+        if math.isfinite(pose.dot(pose) + self.base_twist.dot(self.base_twist)
+                         + self.q.dot(self.q) + self.dq.dot(self.dq)):
+            return
+        for name in ("base_pose", "base_twist", "q", "dq"):     # (or an overflow of the dots)
+            array = getattr(self, name)
+            if not np.all(np.isfinite(array)):
+                raise field_error(StateError, name, array.tolist(),
+                                  "must contain finite numbers only (changed after the State "
+                                  "was built?)")
 
 
 def check_state_for(model, state):

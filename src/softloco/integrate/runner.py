@@ -46,7 +46,7 @@ from softloco.integrate.trajectory import Statistics, Trajectory
 from softloco.io.results import check_output, write_checkpoint
 from softloco.model.model import Model
 from softloco.state import State, check_state_for
-from softloco.validation import as_flag, as_number
+from softloco.validation import as_flag, as_number, check_allocation
 
 #: wall time a chunk of steps aims at between two returns to Python (progress, Ctrl-C), s
 CHUNK_SECONDS = 0.1
@@ -69,17 +69,28 @@ def _positive(value, field, allow_inf=False):
     return as_number(value, field, StateError, minimum=0.0, allow_inf=allow_inf)
 
 
-def _sample_times(duration, samples, sample_times):
+def _sample_times(duration, samples, sample_times, bytes_per_sample):
+    """The (ns,) output times, s; refuses a count whose records (``bytes_per_sample`` each)
+    would exceed the memory limit, before allocating."""
     if sample_times is None:
-        if not isinstance(samples, int | np.integer) or samples < 2:
+        if not isinstance(samples, int | np.integer) or isinstance(samples, bool) or samples < 2:
             raise field_error(StateError, "samples", samples, "must be an integer >= 2")
+        check_allocation(int(samples) * bytes_per_sample, "samples", samples)
         return np.linspace(0.0, duration, int(samples))
+    check_allocation(np.size(sample_times) * bytes_per_sample, "sample_times",
+                     f"{np.size(sample_times)} times")
     times = np.asarray(sample_times, dtype=float)
     if times.ndim != 1 or times.size == 0 or not np.all(np.isfinite(times)) \
             or np.any(np.diff(times) < 0) or times[0] < 0.0 or times[-1] > duration:
         raise field_error(StateError, "sample_times", sample_times,
                           f"must be a sorted 1-D array of times in [0, duration = {duration}]")
     return times
+
+
+def _bytes_per_sample(model):
+    """Memory (bytes) of one sample: its time, base pose, state vector and records."""
+    n = Q_START + model.nq + model.nv
+    return 8 * (1 + 16 + n + 6 + model.nq + 3 * model.nv + 6 * model.nb + 6 + 3)
 
 
 def _atol(atol, n):
@@ -98,9 +109,9 @@ def _settings(model, system, duration, method, rtol, atol, dt, adaptive, max_ste
         raise field_error(StateError, "method", method, f"must be one of {list(METHODS)}")
     code = METHODS[method]
     rtol = _positive(rtol, "rtol")
-    if rtol < 1e-13:
-        raise field_error(StateError, "rtol", rtol, "must be >= 1e-13 (round-off)")
-    fixed = method == "rk4" or not adaptive
+    if not 1e-13 <= rtol < 1.0:
+        raise field_error(StateError, "rtol", rtol, "must be in [1e-13 (round-off), 1)")
+    fixed = method == "rk4" or not as_flag(adaptive, "adaptive")
     if fixed and dt is None:
         raise field_error(StateError, "dt", dt, f"a step is needed: method {method!r} "
                           f"with adaptive={adaptive}")
@@ -378,7 +389,8 @@ def simulate(model, initial_state, duration, *, method="dop853", rtol=1e-6, atol
         raise field_error(StateError, "model", model, "must be a softloco Model")
     check_state_for(model, initial_state)
     duration = _positive(duration, "duration")
-    times = _sample_times(duration, samples, sample_times)
+    fixed_base = as_flag(fixed_base, "fixed_base")
+    times = _sample_times(duration, samples, sample_times, _bytes_per_sample(model))
     compiled = compile_laws(model, motions, torques)
     loads = tuple(loads)
     for load in loads:

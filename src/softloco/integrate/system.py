@@ -99,7 +99,10 @@ class PythonInputs:
 
     def forces(self, t, poses, body_twists, base_pose, base_twist, q, dq):
         """Summed load wrenches and added inertias, and the Python torques plus the loads'
-        generalized forces (nv,) at ``t``."""
+        generalized forces (nv,) at ``t``. The loads and laws get the arrays read-only (they
+        are the compiled evaluation's own: a write would change what it integrates)."""
+        for array in (poses, body_twists, base_pose, base_twist, q, dq):
+            array.setflags(write=False)
         wrench, added, tau = sum_loads(self.loads, t, self.model, poses, body_twists, q, dq)
         for dof, law in self.python_torques:
             tau[dof] += law.function(t, q, dq, base_pose, base_twist)

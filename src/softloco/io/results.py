@@ -6,10 +6,12 @@ HDFView, h5py, MATLAB's h5read) reads the file without softloco.
 """
 
 import json
+import numbers
 import os
 import re
 import stat
 import uuid
+from contextlib import contextmanager
 from datetime import UTC, datetime
 from pathlib import Path
 
@@ -19,7 +21,7 @@ import numpy as np
 from softloco.errors import OutputError, SoftlocoError, field_error
 from softloco.integrate.carry import C_SAMPLE
 from softloco.integrate.trajectory import SERIES, Statistics, Trajectory
-from softloco.validation import as_flag
+from softloco.validation import as_flag, check_allocation
 
 FORMAT = "softloco-result"
 FORMAT_VERSION = 1
@@ -182,54 +184,186 @@ def _write_checkpoint_group(f, run):
 
 
 def _open(path):
+    """The result file ``path`` opened read-only (its format attribute checked)."""
+    if not isinstance(path, str | os.PathLike) or not str(path):
+        raise field_error(SoftlocoError, "path", path, "must be a file path (str or Path)")
     path = Path(path)
     if not path.is_file():
-        raise field_error(SoftlocoError, "path", str(path), "no such result file")
+        raise field_error(SoftlocoError, "path", str(path), "no such result file (or not a "
+                                                           "regular file)")
     try:
         f = h5py.File(path, "r")
     except OSError as error:
         raise field_error(SoftlocoError, "path", str(path), f"not an HDF5 file ({error})") from None
-    if f.attrs.get("format") != FORMAT:
+    try:
+        with _reading(path):
+            if f.attrs.get("format") != FORMAT or f.attrs.get("format_version") != FORMAT_VERSION:
+                raise _fail(path, f"not a {FORMAT} file of version {FORMAT_VERSION}")
+    except SoftlocoError:
         f.close()
-        raise field_error(SoftlocoError, "path", str(path), f"not a {FORMAT} file")
+        raise
     return f
+
+
+@contextmanager
+def _reading(path):
+    """Turn any failure to read ``path`` (flipped bytes, a truncated file) into an error
+    naming it."""
+    try:
+        yield
+    except SoftlocoError:
+        raise
+    except Exception as error:
+        raise field_error(SoftlocoError, "path", str(path),
+                          f"corrupt or unreadable result file ({type(error).__name__}: "
+                          f"{error})") from None
 
 
 def _text(value):
     return value.decode() if isinstance(value, bytes) else str(value)
 
 
+def _fail(path, requirement):
+    return field_error(SoftlocoError, "path", str(path), requirement)
+
+
+def _check_links(group, path, depth=0):
+    """Refuse external and soft links, virtual and externally stored datasets, and nesting
+    deeper than the layout's (the file is read only through hard links of its own)."""
+    if depth > 3:
+        raise _fail(path, f"unexpected nesting at {group.name!r}")
+    for name in group:
+        link = group.get(name, getlink=True)
+        if not isinstance(link, h5py.HardLink):
+            raise _fail(path, f"{group.name}/{name} is a {type(link).__name__}: only plain "
+                              f"datasets and groups are read")
+        item = group[name]
+        if isinstance(item, h5py.Group):
+            _check_links(item, path, depth + 1)
+        elif item.is_virtual or item.external:
+            raise _fail(path, f"{item.name} is stored outside the file")
+
+
+def _item(f, name, kind, path):
+    item = f.get(name)
+    if not isinstance(item, kind):
+        raise _fail(path, f"no {kind.__name__.lower()} {name!r}")
+    return item
+
+
+def _strings(f, name, path):
+    """The 1-D string dataset ``name`` read as a tuple of str."""
+    dataset = _item(f, name, h5py.Dataset, path)
+    if dataset.ndim != 1 or h5py.check_string_dtype(dataset.dtype) is None:
+        raise _fail(path, f"{name!r} must be a 1-D array of strings")
+    check_allocation(dataset.size * 256, "path", str(path), SoftlocoError)
+    return tuple(_text(value) for value in dataset[()])
+
+
+def _series_shapes(ns, nb, nq):
+    """Shape of each series of :data:`SERIES` for ns samples, nb bodies, nq coordinates."""
+    return {"time": (ns,), "base_pose": (ns, 4, 4), "base_twist": (ns, 6),
+            "base_acceleration": (ns, 6), "q": (ns, nq), "dq": (ns, nq), "ddq": (ns, nq),
+            "joint_torque": (ns, nq), "body_wrench": (ns, nb, 6), "spatial_momentum": (ns, 6),
+            "kinetic_energy": (ns,), "potential_energy": (ns,), "elastic_energy": (ns,)}
+
+
+def _float_datasets(f, path, body_names, coordinate_names):
+    """The series and load-report datasets, their layout, dtypes and total size checked."""
+    series = _item(f, "series", h5py.Group, path)
+    reports = _item(f, "load_reports", h5py.Group, path)
+    time = _item(series, "time", h5py.Dataset, path)
+    ns = time.shape[0] if time.ndim == 1 else -1
+    expected = _series_shapes(ns, len(body_names), len(coordinate_names))
+    datasets = {name: _item(series, name, h5py.Dataset, path) for name in SERIES}
+    for name, dataset in datasets.items():
+        if dataset.shape != expected[name]:
+            raise _fail(path, f"series {name!r} has shape {dataset.shape}, expected "
+                              f"{expected[name]}")
+    for name in reports:
+        dataset = _item(reports, name, h5py.Dataset, path)
+        if dataset.ndim == 0 or dataset.shape[0] != ns:
+            raise _fail(path, f"load report {name!r} has shape {dataset.shape}, expected "
+                              f"({ns}, ...)")
+        datasets[f"load_reports/{name}"] = dataset
+    for name, dataset in datasets.items():
+        if dataset.dtype.kind != "f":
+            raise _fail(path, f"{name!r} has dtype {dataset.dtype}, expected floats")
+    check_allocation(sum(dataset.size * 8 for dataset in datasets.values()), "path", str(path),
+                     SoftlocoError)
+    return datasets
+
+
+def _attributes(f, path):
+    """Status, message and statistics, checked."""
+    status, message = f.attrs.get("status"), f.attrs.get("message")
+    if not isinstance(status, str | bytes) or not isinstance(message, str | bytes):
+        raise _fail(path, "the status and message attributes must be strings")
+    statistics = _item(f, "statistics", h5py.Group, path).attrs
+    values = {name: statistics.get(name) for name in _STATISTICS}
+    bad = [name for name, value in values.items()
+           if not isinstance(value, numbers.Real | np.number) or np.ndim(value) != 0]
+    if bad:
+        raise _fail(path, f"statistics {bad} must be numbers")
+    return _text(status), _text(message), Statistics(**{name: value.item() if hasattr(
+        value, "item") else value for name, value in values.items()})
+
+
 def load_result(path):
-    """Read the :class:`~softloco.integrate.Trajectory` stored in the HDF5 file ``path``."""
-    with _open(path) as f:
-        series = {name: f["series"][name][()] for name in SERIES}
+    """Read the :class:`~softloco.integrate.Trajectory` stored in the HDF5 file ``path``.
+
+    The layout, shapes, dtypes and the size of every dataset are checked before any array is
+    read (a declared size above :data:`softloco.validation.MEMORY_LIMIT` is refused); external
+    or soft links and externally stored datasets are refused; nothing in the file is executed
+    (the metadata is JSON). Every failure is a :class:`SoftlocoError` naming ``path``.
+    """
+    with _open(path) as f, _reading(path):
+        _check_links(f, path)
+        body_names = _strings(f, "body_names", path)
+        coordinate_names = _strings(f, "coordinate_names", path)
+        datasets = _float_datasets(f, path, body_names, coordinate_names)
+        status, message, statistics = _attributes(f, path)
+        metadata = _item(f, "metadata", h5py.Dataset, path)
+        if metadata.shape != () or h5py.check_string_dtype(metadata.dtype) is None:
+            raise _fail(path, "'metadata' must be one string")
+        metadata = json.loads(_text(metadata[()]))
+        if not isinstance(metadata, dict):
+            raise _fail(path, "'metadata' must be a JSON object")
+        arrays = {name: dataset[()].astype(float, copy=False) for name, dataset in datasets.items()}
         return Trajectory(
-            **series,
-            load_reports={name: f["load_reports"][name][()] for name in f["load_reports"]},
-            statistics=Statistics(**{name: f["statistics"].attrs[name].item()
-                                     for name in _STATISTICS}),
-            status=_text(f.attrs["status"]), message=_text(f.attrs["message"]),
-            metadata=json.loads(_text(f["metadata"][()])),
-            body_names=tuple(_text(name) for name in f["body_names"][()]),
-            coordinate_names=tuple(_text(name) for name in f["coordinate_names"][()]),
-        )
+            **{name: arrays[name] for name in SERIES},
+            load_reports={name.split("/", 1)[1]: array for name, array in arrays.items()
+                          if name.startswith("load_reports/")},
+            statistics=statistics, status=status, message=message, metadata=metadata,
+            body_names=body_names, coordinate_names=coordinate_names)
 
 
 def read_checkpoint(path, run):
-    """Load the checkpoint in ``path`` into ``run`` (a fresh run of the same call)."""
+    """Load the checkpoint in ``path`` into ``run`` (a fresh run of the same call), its
+    fingerprint, the shapes and dtypes of its arrays and its sample count checked."""
     trajectory = load_result(path)
-    with _open(path) as f:
+    with _open(path) as f, _reading(path):
         if "checkpoint" not in f:
             raise field_error(SoftlocoError, "resume", str(path), "the file has no checkpoint")
-        group = f["checkpoint"]
-        if _text(group.attrs["fingerprint"]) != run.fingerprint:
+        group = _item(f, "checkpoint", h5py.Group, path)
+        if _text(group.attrs.get("fingerprint", "")) != run.fingerprint:
             raise field_error(SoftlocoError, "resume", str(path),
                               "the checkpoint is of another run (model, laws, initial state or "
                               "settings differ)")
-        for name in _CARRY:
-            getattr(run.carry, name)[...] = group[name][()]
-        run.wall_time = float(group.attrs["wall_time"])
+        arrays = {name: _item(group, name, h5py.Dataset, path) for name in _CARRY}
+        for name, dataset in arrays.items():
+            target = getattr(run.carry, name)
+            if dataset.shape != target.shape or dataset.dtype.kind != target.dtype.kind:
+                raise _fail(path, f"checkpoint {name!r} has shape {dataset.shape} and dtype "
+                                  f"{dataset.dtype}, expected {target.shape}, {target.dtype}")
+        for name, dataset in arrays.items():
+            getattr(run.carry, name)[...] = dataset[()]
+        run.wall_time = float(group.attrs.get("wall_time", 0.0))
     k = len(trajectory)
+    if k > run.samples.times.size or not np.array_equal(trajectory.time,
+                                                        run.samples.times[:k]):
+        raise field_error(SoftlocoError, "resume", str(path),
+                          "the file's sample times are not this run's")
     if run.carry.counters[C_SAMPLE] > k:
         raise field_error(SoftlocoError, "resume", str(path),
                           f"inconsistent checkpoint: its integrator is past sample "

@@ -39,9 +39,9 @@ def sum_loads(loads, t, model, poses, body_twists, q, dq):
     wrench, added, force = None, None, np.zeros(model.nv)
     for load in loads:
         out = load.wrenches(t, model, poses, body_twists, q, dq)
-        if len(out) not in (2, 3):
-            raise field_error(StateError, f"wrenches() of load {type(load).__name__}", len(out),
-                              "must return 2 or 3 items")
+        if not isinstance(out, tuple | list) or len(out) not in (2, 3):
+            raise field_error(StateError, f"wrenches() of load {type(load).__name__}", out,
+                              "must return a tuple of 2 or 3 items (arrays or None)")
         w, a = out[0], out[1]
         if w is not None:
             w = _checked(w, (nb, 6), "external_wrench", load)

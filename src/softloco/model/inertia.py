@@ -6,7 +6,11 @@ import numpy as np
 
 from softloco.errors import ModelError, field_error
 from softloco.spatial.lie import hat3
-from softloco.validation import as_float_array
+from softloco.validation import as_float_array, as_number
+
+#: relative tolerance of the triangle inequality on the principal moments (round-off of thin
+#: plates, whose moments satisfy it with equality)
+TRIANGLE_TOLERANCE = 1e-6
 
 
 @dataclass(frozen=True)
@@ -20,7 +24,8 @@ class RigidInertia:
     com : (3,) array
         Centre of mass in the body frame, m.
     rotational_inertia : (3, 3) array
-        Inertia tensor about the centre of mass, in body axes, kg m^2; symmetric positive definite.
+        Inertia tensor about the centre of mass, in body axes, kg m^2; symmetric positive definite,
+        its principal moments satisfying the triangle inequality I_1 + I_2 >= I_3.
     """
 
     mass: float
@@ -28,12 +33,7 @@ class RigidInertia:
     rotational_inertia: np.ndarray = ((0.0, 0.0, 0.0), (0.0, 0.0, 0.0), (0.0, 0.0, 0.0))
 
     def __post_init__(self):
-        try:
-            mass = float(self.mass)
-        except (TypeError, ValueError):
-            mass = float("nan")
-        if not np.isfinite(mass) or mass <= 0.0:
-            raise field_error(ModelError, "mass", self.mass, "must be a finite number > 0 kg")
+        mass = as_number(self.mass, "mass", ModelError, minimum=0.0)
         com = as_float_array(self.com, (3,), "com", ModelError)
         inertia = as_float_array(self.rotational_inertia, (3, 3), "rotational_inertia", ModelError)
         if not np.allclose(inertia, inertia.T, rtol=1e-9, atol=1e-12 * max(1.0, abs(inertia).max())):
@@ -45,6 +45,13 @@ class RigidInertia:
             raise field_error(
                 ModelError, "rotational_inertia", inertia.tolist(),
                 f"must be positive definite (eigenvalues {eigenvalues.tolist()})",
+            )
+        # principal moments of a real mass distribution: I_1 + I_2 >= I_3 (equality: a plate)
+        if eigenvalues[0] + eigenvalues[1] < eigenvalues[2] * (1.0 - TRIANGLE_TOLERANCE):
+            raise field_error(
+                ModelError, "rotational_inertia", inertia.tolist(),
+                f"principal moments {eigenvalues.tolist()} violate the triangle inequality "
+                f"I_1 + I_2 >= I_3 (no mass distribution has them)",
             )
         object.__setattr__(self, "mass", mass)
         object.__setattr__(self, "com", com)
