@@ -2,11 +2,15 @@
 
 import argparse
 import json
+import math
+import os
 import sys
 import time
 from pathlib import Path
 
 import numpy as np
+
+# softloco itself is imported lazily, after the arguments are parsed (fast --help)
 
 
 def _demo(args):
@@ -27,8 +31,7 @@ def _demo(args):
           f"{np.abs(energy - energy[0]).max() / energy[0]:.3e}")
     if args.no_plots:
         return 0
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
+    out = _output_folder(args)
     from softloco.viz.invariants import plot_invariants
 
     path = plot_invariants(times, momentum, energy, out / "floating_chain_invariants.png")
@@ -41,7 +44,8 @@ def _write_outputs(run, name, args, viz):
     out = Path(args.out)
     written = [out / f"{name}.h5"]      # written by the run itself
     metrics = out / f"{name}_metrics.json"
-    metrics.write_text(json.dumps(run.metrics, indent=2, default=float) + "\n")
+    _check_plain_file(metrics, args.overwrite)
+    metrics.write_text(json.dumps(strict_json(run.metrics), indent=2, allow_nan=False) + "\n")
     written.append(metrics)
     if not args.no_plots:
         written += viz.write_figures(run, out)
@@ -63,11 +67,46 @@ def _report(title, run, written):
         print(f"  {path}")
 
 
+def strict_json(value):
+    """``value`` (nested dicts, lists, numbers) fit for strict JSON: NaN and inf become None
+    (``null``: undefined), NumPy scalars and arrays Python numbers and lists."""
+    if isinstance(value, dict):
+        return {str(key): strict_json(item) for key, item in value.items()}
+    if isinstance(value, list | tuple | np.ndarray):
+        return [strict_json(item) for item in value]
+    if isinstance(value, np.generic):
+        value = value.item()
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    return value
+
+
+def _check_plain_file(path, overwrite):
+    """Refuse to write through a link, into a FIFO or a device, unless ``overwrite``."""
+    from softloco.errors import SoftlocoError, field_error
+
+    if os.path.lexists(path) and not overwrite and (path.is_symlink() or not path.is_file()):
+        raise field_error(SoftlocoError, "--out", str(path),
+                          "is a link, a folder, a FIFO or a device, not a file to replace; "
+                          "pass --overwrite to replace it")
+
+
+def _output_folder(args):
+    """The output folder ``--out``, created if needed."""
+    from softloco.errors import SoftlocoError, field_error
+
+    out = Path(args.out)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as error:
+        raise field_error(SoftlocoError, "--out", args.out,
+                          f"the folder cannot be created ({error.strerror})") from None
+    return out
+
+
 def _result_file(args, name):
     """The HDF5 result path in the output folder (created); a diverged run still writes it."""
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
-    return out / f"{name}.h5"
+    return _output_folder(args) / f"{name}.h5"
 
 
 def _run_mav(args):
@@ -79,7 +118,7 @@ def _run_mav(args):
                            coefficients=args.coefficients, rotational=args.rotational,
                            added_mass=args.added_mass, tethered=args.tethered,
                            method=args.method, rtol=args.rtol, atol=args.atol,
-                           output=_result_file(args, "mav_hovering"))
+                           output=_result_file(args, "mav_hovering"), overwrite=args.overwrite)
     written = _write_outputs(run, "mav_hovering", args, viz)
     _report(f"mav-hovering ({run.parameters.name} parameters, {args.wing_model} wings): "
             f"{run.trajectory.time[-1]:.3f} s simulated in {run.trajectory.statistics.wall_time:.2f} s",
@@ -100,7 +139,7 @@ def _run_fish(args):
                             gauss_points=args.gauss_points, wake=not args.no_wake,
                             flow_couple=args.flow_couple, drag=args.drag, method=args.method,
                             rtol=args.rtol, atol=args.atol,
-                            output=_result_file(args, "dead_fish_kvs"))
+                            output=_result_file(args, "dead_fish_kvs"), overwrite=args.overwrite)
     written = _write_outputs(run, "dead_fish_kvs", args, viz)
     flow = "uniform stream (control)" if args.no_vortices else "Karman vortex street"
     _report(f"dead-fish-kvs ({args.segments} segments, {flow}): {run.trajectory.time[-1]:.3f} s "
@@ -120,6 +159,9 @@ def _common_run_options(parser, scenario, rtol, method):
     parser.add_argument("--no-plots", action="store_true",
                         help="write only the result file and the metrics (no figures, no animation)")
     parser.add_argument("--no-animation", action="store_true", help="write the figures but no animation")
+    parser.add_argument("--overwrite", action="store_true",
+                        help="replace whatever is at the output paths (a file that is not a "
+                             "softloco result, a link, a FIFO)")
 
 
 def _add_run_commands(commands):
@@ -177,9 +219,42 @@ def _add_run_commands(commands):
     fish.set_defaults(handler=_run_fish)
 
 
+#: numeric option -> (lowest, highest): the accepted range (lowest excluded for real options,
+#: included for integer ones; highest included)
+RANGES = {"duration": (0.0, 1e4), "dt": (0.0, 1.0), "rtol": (0.0, 0.5), "atol": (0.0, 1.0),
+          "cycles": (0.0, 1e4), "periods": (0.0, 1e4), "segments": (1, 1000),
+          "gauss_points": (1, 64), "core_radius": (0.0, 1.0), "phase": (-1e3, 1e3)}
+
+
+def _check_arguments(args):
+    """Refuse NaN, inf and values outside :data:`RANGES`, and an ``--out`` that is not a
+    folder, naming the option (before anything runs)."""
+    from softloco.errors import SoftlocoError, field_error
+    from softloco.validation import as_number
+
+    if os.path.lexists(args.out) and not Path(args.out).is_dir():
+        raise field_error(SoftlocoError, "--out", args.out, "names a file, not a folder")
+    for dest, (lowest, highest) in RANGES.items():
+        value = getattr(args, dest, None)
+        if value is None:
+            continue
+        option = "--" + dest.replace("_", "-")
+        number = as_number(value, option, SoftlocoError, minimum=lowest,
+                           inclusive=isinstance(lowest, int))
+        if number > highest:
+            raise field_error(SoftlocoError, option, value, f"must be at most {highest:g}")
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse, its errors on one line as softloco's own (exit code 2)."""
+
+    def error(self, message):
+        self.exit(2, f"softloco: error: {message} (see '{self.prog} --help')\n")
+
+
 def main(argv=None):
     """Entry point of the ``softloco`` command."""
-    parser = argparse.ArgumentParser(
+    parser = _Parser(
         prog="softloco",
         description="Locomotion dynamics of bio-inspired robots with soft appendages "
                     "(Boyer, Porez, Morsli, Morel 2016). 'softloco run SCENARIO --help' lists a "
@@ -202,6 +277,7 @@ def main(argv=None):
     from softloco.errors import SoftlocoError
 
     try:
+        _check_arguments(args)
         return args.handler(args)
     except SoftlocoError as error:
         # bad input or a diverged run: say what, without a traceback; a diverged run's samples
