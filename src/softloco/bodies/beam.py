@@ -128,6 +128,11 @@ class Beam:
         if np.any(self.section_stiffness(X)[:, mask] <= 0.0):
             raise field_error(ModelError, "stiffness", self.section_stiffness(X)[0].tolist(),
                               "must be > 0 for every free strain component")
+        rest = self.rest_strain_at(X)
+        if rest.shape != (X.size, 6) or not np.all(np.isfinite(rest)) or np.any(rest[:, 0] <= 0):
+            raise field_error(ModelError, "rest_strain", rest[:1].tolist(),
+                              "must give finite values of shape (n, 6) with a stretch "
+                              "xi_rest[0] > 0 (a beam of positive length)")
 
     def mass_per_length(self, X):
         """rho A(X), kg/m."""

@@ -1,5 +1,6 @@
 """Python builder of a mobile multibody system: a reference body and a tree of bodies."""
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -22,6 +23,27 @@ class BodyDescription:
     placement: np.ndarray
     inertia: RigidInertia
     modal: object = None
+
+
+def _transactional(method):
+    """Make a failed ``add_*`` call leave the builder as it was (calls made inside it, such as
+    a beam's segments, are part of the outer call)."""
+
+    @functools.wraps(method)
+    def call(self, *args, **kwargs):
+        if self._in_call:
+            return method(self, *args, **kwargs)
+        saved = self._description()
+        self._in_call = True
+        try:
+            return method(self, *args, **kwargs)
+        except BaseException:
+            self._bodies, self._names, self._joint_names, self._frames, self._beams = saved
+            raise
+        finally:
+            self._in_call = False
+
+    return call
 
 
 class ModelBuilder:
@@ -49,7 +71,16 @@ class ModelBuilder:
         self._joint_names = set()
         self._frames = {}
         self._beams = {}
+        self._in_call = False
 
+    def _description(self):
+        """Copies of everything the ``add_*`` methods change (O(bodies), a few us each)."""
+        beams = {name: {key: list(value) if isinstance(value, list) else value
+                        for key, value in layout.items()} for name, layout in self._beams.items()}
+        return (list(self._bodies), set(self._names), set(self._joint_names), dict(self._frames),
+                beams)
+
+    @_transactional
     def add_base(self, name, inertia):
         """Add the free-floating reference body (body 0); must be called first and once."""
         if self._bodies:
@@ -61,6 +92,7 @@ class ModelBuilder:
         self._names.add(name)
         return name
 
+    @_transactional
     def add_body(self, name, parent, joint, inertia, placement=None, joint_name=None):
         """Add a body attached to ``parent`` by ``joint``.
 
@@ -104,6 +136,7 @@ class ModelBuilder:
         self._bodies.append(description)
         return name
 
+    @_transactional
     def add_beam(self, name, beam, parent=None, placement=None, discretization=None):
         """Add a Cosserat beam, discretized as ``discretization`` (geometrically exact by default).
 
@@ -196,6 +229,7 @@ class ModelBuilder:
             tip = tip @ as_rigid_transform(placement, f"placement of {child!r}", ModelError)
         return layout["segment_bodies"][-1], joint, tip
 
+    @_transactional
     def add_frame(self, name, body, placement=None):
         """Name a frame rigidly attached to ``body`` at ``placement`` (4x4, body frame).
 
