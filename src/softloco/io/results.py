@@ -313,7 +313,8 @@ def load_result(path):
     """Read the :class:`~softloco.integrate.Trajectory` stored in the HDF5 file ``path``.
 
     The layout, shapes, dtypes and the size of every dataset are checked before any array is
-    read (a declared size above :data:`softloco.validation.MEMORY_LIMIT` is refused); external
+    read (a declared size above :data:`softloco.validation.MEMORY_LIMIT` is refused), and the
+    arrays must be finite (a run keeps only its finite samples); external
     or soft links and externally stored datasets are refused; nothing in the file is executed
     (the metadata is JSON). Every failure is a :class:`SoftlocoError` naming ``path``.
     """
@@ -330,6 +331,9 @@ def load_result(path):
         if not isinstance(metadata, dict):
             raise _fail(path, "'metadata' must be a JSON object")
         arrays = {name: dataset[()].astype(float, copy=False) for name, dataset in datasets.items()}
+        bad = [name for name, array in arrays.items() if not np.all(np.isfinite(array))]
+        if bad:     # a run keeps only the finite samples before a divergence
+            raise _fail(path, f"{bad} hold non-finite values (a corrupt file)")
         return Trajectory(
             **{name: arrays[name] for name in SERIES},
             load_reports={name.split("/", 1)[1]: array for name, array in arrays.items()
