@@ -11,7 +11,7 @@ import time
 import numpy as np
 
 from softloco.dynamics.kinematics import forward_kinematics
-from softloco.errors import SoftlocoError, StateError, field_error
+from softloco.errors import OutputError, SoftlocoError, StateError, field_error
 from softloco.integrate.carry import (
     C_DETAIL,
     C_NFEV,
@@ -43,9 +43,10 @@ from softloco.integrate.system import (
 )
 from softloco.integrate.tableaus import METHOD_RADAU, METHODS, ORDERS, tableau
 from softloco.integrate.trajectory import Statistics, Trajectory
+from softloco.io.results import check_output, write_checkpoint
 from softloco.model.model import Model
 from softloco.state import State, check_state_for
-from softloco.validation import as_number
+from softloco.validation import as_flag, as_number, check_allocation
 
 #: wall time a chunk of steps aims at between two returns to Python (progress, Ctrl-C), s
 CHUNK_SECONDS = 0.1
@@ -68,17 +69,28 @@ def _positive(value, field, allow_inf=False):
     return as_number(value, field, StateError, minimum=0.0, allow_inf=allow_inf)
 
 
-def _sample_times(duration, samples, sample_times):
+def _sample_times(duration, samples, sample_times, bytes_per_sample):
+    """The (ns,) output times, s; refuses a count whose records (``bytes_per_sample`` each)
+    would exceed the memory limit, before allocating."""
     if sample_times is None:
-        if not isinstance(samples, int | np.integer) or samples < 2:
+        if not isinstance(samples, int | np.integer) or isinstance(samples, bool) or samples < 2:
             raise field_error(StateError, "samples", samples, "must be an integer >= 2")
+        check_allocation(int(samples) * bytes_per_sample, "samples", samples)
         return np.linspace(0.0, duration, int(samples))
+    check_allocation(np.size(sample_times) * bytes_per_sample, "sample_times",
+                     f"{np.size(sample_times)} times")
     times = np.asarray(sample_times, dtype=float)
     if times.ndim != 1 or times.size == 0 or not np.all(np.isfinite(times)) \
             or np.any(np.diff(times) < 0) or times[0] < 0.0 or times[-1] > duration:
         raise field_error(StateError, "sample_times", sample_times,
                           f"must be a sorted 1-D array of times in [0, duration = {duration}]")
     return times
+
+
+def _bytes_per_sample(model):
+    """Memory (bytes) of one sample: its time, base pose, state vector and records."""
+    n = Q_START + model.nq + model.nv
+    return 8 * (1 + 16 + n + 6 + model.nq + 3 * model.nv + 6 * model.nb + 6 + 3)
 
 
 def _atol(atol, n):
@@ -97,9 +109,9 @@ def _settings(model, system, duration, method, rtol, atol, dt, adaptive, max_ste
         raise field_error(StateError, "method", method, f"must be one of {list(METHODS)}")
     code = METHODS[method]
     rtol = _positive(rtol, "rtol")
-    if rtol < 1e-13:
-        raise field_error(StateError, "rtol", rtol, "must be >= 1e-13 (round-off)")
-    fixed = method == "rk4" or not adaptive
+    if not 1e-13 <= rtol < 1.0:
+        raise field_error(StateError, "rtol", rtol, "must be in [1e-13 (round-off), 1)")
+    fixed = method == "rk4" or not as_flag(adaptive, "adaptive")
     if fixed and dt is None:
         raise field_error(StateError, "dt", dt, f"a step is needed: method {method!r} "
                           f"with adaptive={adaptive}")
@@ -257,21 +269,25 @@ class _Run:
         """Let the compiled driver take up to ``max_steps`` steps, then add load reports."""
         advance(self.system, self.settings, self.tab, self.carry, self.work,
                 self.samples, self.records, max_steps)
-        self.report_new_samples()
+        self.report_new_samples(int(self.carry.counters[C_SAMPLE]))
 
-    def report_new_samples(self):
-        """Call the loads' ``report`` at the samples written since the last call."""
-        start, stop = self.reported, int(self.carry.counters[C_SAMPLE])
+    def report_new_samples(self, stop):
+        """Call the loads' ``report`` at the samples ``reported`` to ``stop`` - 1; ``reported``
+        counts the samples whose reports are all in, so it stays exact if a report raises."""
         reporting = [load for load in self.python.loads if hasattr(load, "report")]
-        for i in range(start, stop) if reporting else ():
-            state = self.state(i)
-            kinematics = forward_kinematics(self.model, state)
-            for load in reporting:
-                values = load.report(self.samples.times[i], self.model, kinematics.body_pose,
-                                     kinematics.body_twist, state.q, state.dq)
-                for name, value in values.items():
-                    self.reports.setdefault(name, []).append(np.asarray(value, dtype=float))
-        self.reported = stop
+        for i in range(self.reported, stop):
+            if reporting:
+                self._report(i, reporting)
+            self.reported = i + 1
+
+    def _report(self, i, reporting):
+        state = self.state(i)
+        kinematics = forward_kinematics(self.model, state)
+        for load in reporting:
+            values = load.report(self.samples.times[i], self.model, kinematics.body_pose,
+                                 kinematics.body_twist, state.q, state.dq)
+            for name, value in values.items():
+                self.reports.setdefault(name, []).append(np.asarray(value, dtype=float))
 
     def state(self, i):
         """The :class:`State` of sample i (imposed coordinates from their laws)."""
@@ -296,7 +312,7 @@ def simulate(model, initial_state, duration, *, method="dop853", rtol=1e-6, atol
              dt=None, adaptive=True, max_step=math.inf, min_step=None, samples=201,
              sample_times=None, motions=None, torques=None, loads=(), fixed_base=False,
              max_energy=None, max_strain=2.0 * math.pi, progress=None, output=None,
-             checkpoint_every=None, resume=False):
+             checkpoint_every=None, resume=False, overwrite=False):
     """Integrate ``model`` from ``initial_state`` over ``duration`` seconds.
 
     Parameters
@@ -340,13 +356,17 @@ def simulate(model, initial_state, duration, *, method="dop853", rtol=1e-6, atol
         Show a progress bar (tqdm) on stderr; default: only when stderr is a terminal.
     output : str or Path, optional
         HDF5 result file written at the end of the run, whatever its status
-        (docs/result-files.md); it includes a checkpoint of the integrator.
+        (docs/result-files.md); it includes a checkpoint of the integrator. Checked before the
+        run: its folder must exist and be writable, and an existing file there must be a
+        softloco result (anything else, or a link, FIFO or device, is refused).
     checkpoint_every : float, optional
         Also write ``output`` every ``checkpoint_every`` seconds of wall time.
     resume : bool
         Continue the run saved in ``output`` (a checkpoint of this very run: same model, laws,
         initial state and settings, which is checked) instead of starting afresh; the result is
         the one an uninterrupted run gives.
+    overwrite : bool
+        Replace whatever ``output`` names (a file other than a result, a link, a FIFO).
 
     Returns
     -------
@@ -359,12 +379,18 @@ def simulate(model, initial_state, duration, *, method="dop853", rtol=1e-6, atol
     DivergenceError
         The run diverged; the message names the time and the quantity, and the error carries
         the trajectory up to that time.
+    OutputError
+        ``output`` is unfit (before the run), or could not be written (after it: the error
+        carries the trajectory). Any other exception raised inside the run (by a load, a law,
+        Ctrl-C outside the main thread) carries the samples computed before it as
+        ``error.trajectory``, also written to ``output`` with a checkpoint to resume from.
     """
     if not isinstance(model, Model):
         raise field_error(StateError, "model", model, "must be a softloco Model")
     check_state_for(model, initial_state)
     duration = _positive(duration, "duration")
-    times = _sample_times(duration, samples, sample_times)
+    fixed_base = as_flag(fixed_base, "fixed_base")
+    times = _sample_times(duration, samples, sample_times, _bytes_per_sample(model))
     compiled = compile_laws(model, motions, torques)
     loads = tuple(loads)
     for load in loads:
@@ -379,6 +405,11 @@ def simulate(model, initial_state, duration, *, method="dop853", rtol=1e-6, atol
     if checkpoint_every is not None and output is None:
         raise field_error(StateError, "checkpoint_every", checkpoint_every,
                           "needs an output file to write to")
+    resume = as_flag(resume, "resume")
+    if resume and output is None:
+        raise field_error(StateError, "resume", True, "needs the output file to resume from")
+    if output is not None:
+        output = check_output(output, overwrite, resume)
     fingerprint = _fingerprint(model, compiled, initial_state, duration, times, settings,
                                fixed_base, loads)
     metadata = _metadata(model, compiled, initial_state, duration, times, settings, method,
@@ -402,8 +433,6 @@ def _load_initial_state(run, state):
 def _restore(run, output):
     from softloco.io.results import read_checkpoint
 
-    if output is None:
-        raise field_error(StateError, "resume", True, "needs the output file to resume from")
     read_checkpoint(output, run)
 
 
@@ -440,6 +469,7 @@ def _integrate(run, progress, output, checkpoint_every):
     steps_per_chunk, last_checkpoint, shown = 16, time.perf_counter(), 0.0
     activate(run.python)
     with _Interrupt() as interrupt:
+        consistent = _copied(carry)
         try:
             while carry.counters[C_STATUS] == STATUS_RUNNING and not interrupt.requested:
                 start = time.perf_counter()
@@ -453,10 +483,11 @@ def _integrate(run, progress, output, checkpoint_every):
                     shown = carry.scalars[S_TIME]
                 if checkpoint_every is not None and \
                         time.perf_counter() - last_checkpoint > checkpoint_every:
-                    _write(run, output, "running", "")
+                    _save(run, output, run.trajectory("running"))
                     last_checkpoint = time.perf_counter()
+                consistent = _copied(carry)
         except BaseException as error:
-            _keep_partial(run, output, error)
+            _keep_partial(run, consistent, output, error)
             raise
         finally:
             if bar is not None:
@@ -464,17 +495,51 @@ def _integrate(run, progress, output, checkpoint_every):
     return _finish(run, output, interrupt.requested)
 
 
-def _keep_partial(run, output, error):
-    trajectory = run.trajectory("diverged", f"stopped by {type(error).__name__}: {error}")
-    if output is not None:
-        _write(run, output, trajectory.status, trajectory.message)
+def _copied(carry):
+    """A copy of the arrays of ``carry`` (a few KB; the Jacobian, (n, n), for Radau)."""
+    return tuple(array.copy() for array in carry)
+
+
+def _keep_partial(run, consistent, output, error):
+    """After ``error`` escaped a chunk: keep every sample written, put back the carry copied
+    before the chunk (``consistent``: a chunk that raised leaves it half-updated), attach the
+    trajectory to the error and write it with that checkpoint.
+
+    Resuming from it retakes the chunk's steps (the samples written again are the same), so it
+    gives the uninterrupted run.
+    """
+    written = int(run.carry.counters[C_SAMPLE])
+    for array, saved in zip(run.carry, consistent, strict=True):
+        array[...] = saved
+    try:
+        run.report_new_samples(written)
+    except BaseException as report_error:   # the samples reported before it are kept
+        error.add_note(f"softloco: a load's report() also failed: {report_error!r}")
+    last = run.samples.times[run.reported - 1] if run.reported else math.nan
+    trajectory = run.trajectory("diverged", f"stopped by {type(error).__name__} after "
+                                            f"t = {last:.9g} s: {error}")
     error.trajectory = trajectory
+    _save_noting_failure(run, output, trajectory, error)
 
 
-def _write(run, output, status, message):
-    from softloco.io.results import write_checkpoint
+def _save(run, output, trajectory):
+    """Write ``trajectory`` and the checkpoint of ``run`` to ``output`` (if any); an
+    :class:`OutputError` then carries the trajectory, so the result is never lost."""
+    if output is None:
+        return
+    try:
+        write_checkpoint(output, trajectory, run)
+    except OutputError as error:
+        error.trajectory = trajectory
+        raise
 
-    write_checkpoint(output, run.trajectory(status, message), run)
+
+def _save_noting_failure(run, output, trajectory, error):
+    """:func:`_save`, a failure to write becoming a note of ``error`` (raised next)."""
+    try:
+        _save(run, output, trajectory)
+    except OutputError as write_error:
+        error.add_note(f"softloco: {write_error}")
 
 
 def _finish(run, output, interrupted):
@@ -494,10 +559,9 @@ def _finish(run, output, interrupted):
         message = (f"simulation diverged at t = {t:.9g} s: {reason}; the {kept} samples up to "
                    f"t = {last:.9g} s are kept (DivergenceError.trajectory)")
         trajectory = run.trajectory("diverged", message)
-        if output is not None:
-            _write(run, output, trajectory.status, message)
-        raise DivergenceError(message, t, quantity, trajectory)
-    if output is not None:
-        _write(run, output, trajectory.status, trajectory.message)
+        error = DivergenceError(message, t, quantity, trajectory)
+        _save_noting_failure(run, output, trajectory, error)
+        raise error
+    _save(run, output, trajectory)
     return trajectory
 
