@@ -42,9 +42,16 @@ import scipy.optimize
 from scipy.spatial.transform import Rotation
 
 import softloco
-from softloco.bodies import Beam, CircularSection, EllipticSection
+from softloco.bodies import (
+    Beam,
+    CantileverModes,
+    CircularSection,
+    EllipticSection,
+    NumericalModes,
+    RitzPolynomials,
+    TabulatedModes,
+)
 from softloco.bodies.ffa import FloatingFrame, compile_modal_body
-from softloco.bodies.modes import CantileverModes, NumericalModes, RitzPolynomials, TabulatedModes
 from softloco.dynamics.modal import modal_terms
 
 # --------------------------------------------------------------------------------------------

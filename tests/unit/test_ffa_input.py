@@ -6,9 +6,15 @@ import pytest
 
 import softloco
 from softloco import ModelBuilder, ModelError, RigidInertia, StateError
-from softloco.bodies import Beam, CircularSection
+from softloco.bodies import (
+    Beam,
+    CantileverModes,
+    CircularSection,
+    NumericalModes,
+    RitzPolynomials,
+    TabulatedModes,
+)
 from softloco.bodies.ffa import FloatingFrame
-from softloco.bodies.modes import CantileverModes, NumericalModes, RitzPolynomials, TabulatedModes
 from tests.unit.expect import expect
 
 LENGTH = 1.0

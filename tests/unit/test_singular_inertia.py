@@ -156,3 +156,31 @@ def test_light_and_slender_bodies_are_not_singular():
     bias = softloco.inverse_dynamics(model, state).joint_torque
     scale = np.abs(np.concatenate([tau, bias])).max()
     assert np.abs(back.joint_torque - tau).max() < 1e-11 * scale
+
+
+class _CancelAfter:
+    """A load that cancels the hand's inertia from time ``t_off`` on (added inertia -M)."""
+
+    def __init__(self, model, t_off):
+        self.added, self.t_off = cancelling(model, -2.0), t_off
+
+    def wrenches(self, t, model, poses, twists, q, dq):
+        return None, (self.added if t >= self.t_off else np.zeros_like(self.added))
+
+
+def test_a_run_that_meets_a_singular_inertia_names_the_joint_and_keeps_its_samples(tmp_path):
+    """In ``simulate`` the error names the joint, and the samples computed before are kept in
+    the error's trajectory and in the output file: with RK4 steps of 5 ms the step from 0.095 s
+    meets the singular inertia at its last stage, so the samples 0, 0.01, ..., 0.09 s are kept."""
+    model = model_with_leaf("ball")
+    rng = np.random.default_rng(3)
+    state = softloco.State(np.eye(4), np.zeros(6), rng.normal(0, 0.2, model.nq),
+                           rng.normal(0, 0.2, model.nv))
+    output = tmp_path / "run.h5"
+    with pytest.raises(SingularInertiaError, match="'wrist'") as caught:
+        softloco.simulate(model, state, 0.2, method="rk4", dt=0.005, samples=21,
+                          loads=[_CancelAfter(model, 0.1)], output=str(output), progress=False)
+    kept = caught.value.trajectory
+    np.testing.assert_allclose(kept.time, np.linspace(0.0, 0.09, 10), atol=1e-15)
+    assert np.all(np.isfinite(kept.q))
+    assert len(softloco.load_result(str(output))) == len(kept)

@@ -3,12 +3,8 @@
 from softloco.bodies.beam import STRAIN_NAMES, STRAIN_PRESETS, Beam
 from softloco.bodies.ffa import FloatingFrame
 from softloco.bodies.gea import BeamLayout, GeometricallyExact
-from softloco.bodies.modes import (
-    CantileverModes,
-    NumericalModes,
-    RitzPolynomials,
-    TabulatedModes,
-)
+from softloco.bodies.modes import CantileverModes, RitzPolynomials, TabulatedModes
+from softloco.bodies.numerical_modes import NumericalModes
 from softloco.bodies.readout import (
     BeamShape,
     beam_root_frame,
@@ -18,6 +14,10 @@ from softloco.bodies.readout import (
     internal_wrench,
 )
 from softloco.bodies.sections import CircularSection, EllipticSection
+from softloco.model.builder import ModelBuilder
+
+# each discretization adds itself to the builder (the model layer imports none of them)
+ModelBuilder.default_discretization = GeometricallyExact
 
 __all__ = [
     "STRAIN_NAMES", "STRAIN_PRESETS", "Beam", "BeamLayout", "BeamShape", "CantileverModes",

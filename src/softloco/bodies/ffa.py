@@ -16,6 +16,7 @@ import numpy as np
 from softloco.bodies.gea import gauss_legendre, segment_inertia
 from softloco.bodies.modes import ModalBasis
 from softloco.errors import ModelError, field_error
+from softloco.model.joints import FixedJoint
 
 _E1_HAT = np.array([[0.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]])
 
@@ -36,6 +37,17 @@ class FloatingFrame:
             value = getattr(self, name)
             if not isinstance(value, int | np.integer) or value < 1:
                 raise field_error(ModelError, name, value, "must be an integer >= 1")
+
+    def add_to(self, builder, name, beam, parent, placement):
+        """Add ``beam`` to ``builder`` as one modal body ``name`` clamped to ``parent`` at
+        ``placement`` (its children hang at its tip section); returns None (no segments)."""
+        if parent is None:
+            raise field_error(ModelError, "parent", None,
+                              f"a floating-frame beam ({name!r}) needs a rigid parent: the "
+                              "reference body must be rigid")
+        modal = compile_modal_body(beam, self)
+        builder.add_body(name, parent, FixedJoint(), modal.rigid_inertia, placement=placement,
+                         joint_name=f"{name}.root", modal=modal)
 
 
 def section_inertia_density(beam, X):

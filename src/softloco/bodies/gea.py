@@ -21,14 +21,16 @@ joint its passive stiffness ``E^T (int K dX) E`` and damping ``E^T (int C dX) E`
 columns of the free components.
 """
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
 from softloco.bodies.beam import STRAIGHT
 from softloco.errors import ModelError, field_error
+from softloco.model.builder import translation
 from softloco.model.inertia import RigidInertia
-from softloco.model.joints import ExponentialJoint
+from softloco.model.joints import JOINT_FIXED, ExponentialJoint
+from softloco.validation import as_rigid_transform
 
 
 @dataclass(frozen=True)
@@ -46,6 +48,32 @@ class GeometricallyExact:
             value = getattr(self, name)
             if not isinstance(value, int | np.integer) or value < 1:
                 raise field_error(ModelError, name, value, "must be an integer >= 1")
+
+    def add_to(self, builder, name, beam, parent, placement):
+        """Add ``beam`` to ``builder`` as segments ``name[k]`` on strain joints
+        ``name.strain[k]`` clamped to ``parent`` at ``placement`` (``parent=None``: the first
+        segment is the free reference body); returns its :class:`BeamLayout`."""
+        n, points = self.segments, self.inertia_points
+        h = beam.length / n
+        segments, joints, abscissae, lengths = [], [], [], []
+        step = translation((h, 0.0, 0.0))
+        for k in range(n):
+            segment = f"{name}[{k}]"
+            inertia = segment_inertia(beam, k * h, h, points)
+            if k == 0 and parent is None:
+                builder.add_base(segment, inertia)
+            else:
+                low = max(k * h - 0.5 * h, 0.0)
+                joint_name = f"{name}.strain[{k}]"
+                builder.add_body(segment, segments[-1] if k else parent,
+                                 strain_joint(beam, low, k * h + 0.5 * h, points), inertia,
+                                 placement=step if k else placement, joint_name=joint_name)
+                joints.append(joint_name)
+                abscissae.append(k * h)
+                lengths.append(k * h + 0.5 * h - low)
+            segments.append(segment)
+        return BeamLayout(name, beam, self, tuple(segments), tuple(joints), tuple(abscissae),
+                          tuple(lengths), h)
 
 
 def gauss_legendre(a, b, n):
@@ -121,6 +149,23 @@ class BeamLayout:
     joint_abscissae: tuple
     joint_lengths: tuple
     h: float
+
+    def tip_attachment(self, joint, placement, joint_name):
+        """Where a body (or beam, ``joint`` None) attached at this beam's tip hangs:
+        ``(parent body, joint, placement, layout)``. A ``FixedJoint`` with no placement becomes
+        the beam's tip strain joint, standing for [l - h/2, l], called ``joint_name``; the
+        layout returned then lists it (this one is unchanged)."""
+        tip, layout = translation((self.h, 0.0, 0.0)), self
+        if joint is not None and joint.kind == JOINT_FIXED and placement is None:
+            length = self.beam.length
+            joint = strain_joint(self.beam, length - 0.5 * self.h, length,
+                                 self.discretization.inertia_points)
+            layout = replace(self, joint_names=(*self.joint_names, joint_name),
+                             joint_abscissae=(*self.joint_abscissae, length),
+                             joint_lengths=(*self.joint_lengths, 0.5 * self.h))
+        elif placement is not None:
+            tip = tip @ as_rigid_transform(placement, f"placement of {joint_name!r}", ModelError)
+        return self.segment_bodies[-1], joint, tip, layout
 
     def segment_of(self, X):
         """Index of the segment holding abscissa X and the offset X - X_k along its axis."""

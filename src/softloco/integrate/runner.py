@@ -11,7 +11,7 @@ import time
 import numpy as np
 
 from softloco.dynamics.kinematics import forward_kinematics
-from softloco.errors import OutputError, SoftlocoError, StateError, field_error
+from softloco.errors import OutputError, SingularInertiaError, SoftlocoError, StateError, field_error
 from softloco.integrate.carry import (
     C_DETAIL,
     C_NFEV,
@@ -486,6 +486,10 @@ def _integrate(run, progress, output, checkpoint_every):
                     _save(run, output, run.trajectory("running"))
                     last_checkpoint = time.perf_counter()
                 consistent = _copied(carry)
+        except SingularInertiaError as error:     # name the joint, keep the samples
+            named = error.for_model(run.model)
+            _keep_partial(run, consistent, output, named)
+            raise named from None
         except BaseException as error:
             _keep_partial(run, consistent, output, error)
             raise

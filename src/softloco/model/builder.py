@@ -64,6 +64,11 @@ class ModelBuilder:
     >>> model = b.build()
     """
 
+    #: What ``add_beam`` discretizes a beam with when given none: a class or function that
+    #: returns a discretization. The model layer knows no discretization; ``softloco.bodies``
+    #: sets this to ``GeometricallyExact`` when it is imported (as ``import softloco`` does).
+    default_discretization = None
+
     def __init__(self, gravity=(0.0, 0.0, -9.81)):
         self.gravity = as_float_array(gravity, (3,), "gravity", ModelError)
         self._bodies = []
@@ -74,11 +79,10 @@ class ModelBuilder:
         self._in_call = False
 
     def _description(self):
-        """Copies of everything the ``add_*`` methods change (O(bodies), a few us each)."""
-        beams = {name: {key: list(value) if isinstance(value, list) else value
-                        for key, value in layout.items()} for name, layout in self._beams.items()}
+        """Copies of everything the ``add_*`` methods change (O(bodies), a few us each; the beam
+        layouts are immutable values)."""
         return (list(self._bodies), set(self._names), set(self._joint_names), dict(self._frames),
-                beams)
+                dict(self._beams))
 
     @_transactional
     def add_base(self, name, inertia):
@@ -93,7 +97,8 @@ class ModelBuilder:
         return name
 
     @_transactional
-    def add_body(self, name, parent, joint, inertia, placement=None, joint_name=None):
+    def add_body(self, name, parent, joint, inertia, placement=None, joint_name=None, *,
+                 modal=None):
         """Add a body attached to ``parent`` by ``joint``.
 
         Parameters
@@ -111,24 +116,27 @@ class ModelBuilder:
             Pose of the joint frame in the parent body frame; identity by default.
         joint_name : str, optional
             Name of the joint; ``name`` by default.
+        modal : softloco.bodies.ffa.ModalBody, optional
+            Makes the body a floating-frame (modal) body deforming on its modes; set by
+            :class:`~softloco.bodies.FloatingFrame` (``add_beam``), not by hand.
         """
         if not self._bodies:
             raise field_error(ModelError, "parent", parent, "add the base before other bodies")
         self._check_name(name)
         if not isinstance(joint, Joint):
             raise field_error(ModelError, "joint", joint, f"must be a softloco Joint (body {name!r})")
-        if parent in self._beams:
-            parent, joint, placement = self._beam_tip(parent, joint, placement, name)
-        if parent not in self._names:
-            raise field_error(ModelError, "parent", parent, f"no body of that name (body {name!r})")
         joint_name = name if joint_name is None else joint_name
         if not isinstance(joint_name, str) or not joint_name or joint_name in self._joint_names:
             raise field_error(ModelError, "joint_name", joint_name, "must be a new non-empty string")
+        if parent in self._beams:
+            parent, joint, placement = self._beam_tip(parent, joint, placement, joint_name)
+        if parent not in self._names:
+            raise field_error(ModelError, "parent", parent, f"no body of that name (body {name!r})")
         placement = np.eye(4) if placement is None else as_rigid_transform(
             placement, f"placement of body {name!r}", ModelError
         )
         description = BodyDescription(
-            name, parent, joint, joint_name, placement, _check_inertia(inertia, name)
+            name, parent, joint, joint_name, placement, _check_inertia(inertia, name), modal
         )
         # register the names only once every check has passed, so a failed call can be retried
         self._names.add(name)
@@ -143,7 +151,8 @@ class ModelBuilder:
         Parameters
         ----------
         name : str
-            Beam name; its segments are bodies ``name[k]``, its strain joints ``name.strain[k]``.
+            Beam name. Geometrically exact: its segments are bodies ``name[k]``, its strain
+            joints ``name.strain[k]``; floating-frame: one modal body ``name``.
         beam : softloco.bodies.Beam
         parent : str, optional
             Body (or beam, meaning its tip) to which the beam's root is clamped. ``None`` makes
@@ -151,83 +160,35 @@ class ModelBuilder:
             the first thing added): the root is a free end.
         placement : (4, 4) array, optional
             Pose of the root cross-section frame (s along the axis) in the parent frame.
-        discretization : GeometricallyExact, optional
-            Segments and Gauss points; ``GeometricallyExact()`` by default.
+        discretization : GeometricallyExact or FloatingFrame, optional
+            How the beam becomes bodies; :attr:`default_discretization` by default. Any object
+            with an ``add_to(builder, name, beam, parent, placement)`` method that adds the
+            bodies and returns the beam's layout (or None) will do.
 
         To hinge a beam on an actuated or passive joint, add a rigid hub body with that joint
         and clamp the beam to the hub. Bodies attached with ``parent=name`` hang at the tip; a
         ``FixedJoint`` with no placement there becomes the beam's tip strain joint.
         """
-        from softloco.bodies.ffa import FloatingFrame
-        from softloco.bodies.gea import GeometricallyExact, segment_inertia, strain_joint
-
-        discretization = discretization or GeometricallyExact()
-        if not isinstance(discretization, GeometricallyExact | FloatingFrame):
+        if discretization is None and self.default_discretization is not None:
+            discretization = self.default_discretization()
+        if not callable(getattr(discretization, "add_to", None)):
             raise field_error(ModelError, "discretization", discretization,
                               "must be GeometricallyExact(...) or FloatingFrame(...)")
         if name in self._beams or name in self._names:
             raise field_error(ModelError, "name", name, "is already used by a body or beam")
         if parent is not None and parent in self._beams:
-            parent, _, tip = self._beam_tip(parent, None, placement, name)
-            placement = tip
-        if isinstance(discretization, FloatingFrame):
-            return self._add_modal_beam(name, beam, parent, placement, discretization)
-        n, points = discretization.segments, discretization.inertia_points
-        h = beam.length / n
-        segments, joints, abscissae, lengths = [], [], [], []
-        step = translation((h, 0.0, 0.0))
-        for k in range(n):
-            segment = f"{name}[{k}]"
-            inertia = segment_inertia(beam, k * h, h, points)
-            if k == 0 and parent is None:
-                self.add_base(segment, inertia)
-            else:
-                low = max(k * h - 0.5 * h, 0.0)
-                joint_name = f"{name}.strain[{k}]"
-                self.add_body(segment, segments[-1] if k else parent,
-                              strain_joint(beam, low, k * h + 0.5 * h, points), inertia,
-                              placement=step if k else placement, joint_name=joint_name)
-                joints.append(joint_name)
-                abscissae.append(k * h)
-                lengths.append(k * h + 0.5 * h - low)
-            segments.append(segment)
-        self._beams[name] = dict(name=name, beam=beam, discretization=discretization,
-                                 segment_bodies=tuple(segments), joint_names=joints,
-                                 joint_abscissae=abscissae, joint_lengths=lengths, h=h)
+            parent, _, placement = self._beam_tip(parent, None, placement, name)
+        layout = discretization.add_to(self, name, beam, parent, placement)
+        if layout is not None:
+            self._beams[name] = layout
         return name
 
-    def _add_modal_beam(self, name, beam, parent, placement, discretization):
-        """A floating-frame beam: one modal body clamped at its root (children hang at its tip)."""
-        from softloco.bodies.ffa import compile_modal_body
-        from softloco.model.joints import FixedJoint
-
-        if parent is None:
-            raise field_error(ModelError, "parent", None,
-                              f"a floating-frame beam ({name!r}) needs a rigid parent: the "
-                              "reference body must be rigid")
-        modal = compile_modal_body(beam, discretization)
-        self.add_body(name, parent, FixedJoint(), modal.rigid_inertia, placement=placement,
-                      joint_name=f"{name}.root")
-        self._bodies[-1] = BodyDescription(**{**self._bodies[-1].__dict__, "modal": modal})
-        return name
-
-    def _beam_tip(self, beam_name, joint, placement, child):
-        """Parent body, joint and placement for something attached at a beam's tip."""
-        from softloco.bodies.gea import strain_joint
-        from softloco.model.joints import JOINT_FIXED
-
-        layout = self._beams[beam_name]
-        beam, h = layout["beam"], layout["h"]
-        tip = translation((h, 0.0, 0.0))
-        if joint is not None and joint.kind == JOINT_FIXED and placement is None:
-            joint = strain_joint(beam, beam.length - 0.5 * h, beam.length,
-                                 layout["discretization"].inertia_points)
-            layout["joint_names"].append(child)
-            layout["joint_abscissae"].append(beam.length)
-            layout["joint_lengths"].append(0.5 * h)
-        elif placement is not None:
-            tip = tip @ as_rigid_transform(placement, f"placement of {child!r}", ModelError)
-        return layout["segment_bodies"][-1], joint, tip
+    def _beam_tip(self, beam_name, joint, placement, joint_name):
+        """Parent body, joint and placement for something attached at a beam's tip (the beam's
+        layout then lists a tip strain joint if one is made)."""
+        parent, joint, placement, self._beams[beam_name] = self._beams[beam_name].tip_attachment(
+            joint, placement, joint_name)
+        return parent, joint, placement
 
     @_transactional
     def add_frame(self, name, body, placement=None):
@@ -304,19 +265,9 @@ class ModelBuilder:
             gravity=self.gravity.copy(),
             descriptions=tuple(self._bodies),
             frames={name: (index[body], placement) for name, (body, placement) in self._frames.items()},
-            beams=_beam_layouts(self._beams, index),
+            beams=dict(self._beams),
             modal_bodies={j: body.modal for j, body in enumerate(self._bodies) if body.modal},
         )
-
-
-def _beam_layouts(beams, index):
-    from softloco.bodies.gea import BeamLayout
-
-    return {
-        name: BeamLayout(**{key: tuple(value) if isinstance(value, list) else value
-                            for key, value in layout.items()})
-        for name, layout in beams.items()
-    }
 
 
 def _check_inertia(inertia, name):
