@@ -47,7 +47,7 @@ from softloco.spatial.action import (
     shift_wrench_add_into,
     symmetrize,
 )
-from softloco.spatial.lie import Ad_inv, exp_se3, tangent_se3, tangent_se3_dot
+from softloco.spatial.lie import Ad_inv, exp_se3_into, tangent_se3_into, tangent_se3_rate_into
 
 
 @numba.njit(cache=True, inline="always")
@@ -64,9 +64,11 @@ def exponential_joint_motions(joint_kind, joint_placement, joint_basis, joint_of
 
     ``g = placement @ exp((offset + B q)^)``, ``S_local = T(offset + B q) B`` and
     ``nu_local = dT/dt B dq`` (T the right tangent operator of SE(3)); rows of other joints are
-    left unset. Computed in a pass of its own so that the revolute and prismatic paths of the
-    hot loop stay free of temporaries. Returns (nb, 4, 4), (nb, 6, 6), (nb, 6) arrays, empty
-    when the tree has no exponential joint.
+    left unset. T is applied to vectors (four actions of ad for each column of B, nine for
+    ``nu_local``) instead of being formed as a 6x6 matrix with its derivative: no allocation
+    per joint, about ten times fewer operations. Computed in a pass of its own so that the
+    revolute and prismatic paths of the hot loop stay free of temporaries. Returns (nb, 4, 4),
+    (nb, 6, 6), (nb, 6) arrays, empty when the tree has no exponential joint.
     """
     nb = joint_kind.shape[0]
     rows = 0                     # no allocation for trees without exponential joints
@@ -77,16 +79,22 @@ def exponential_joint_motions(joint_kind, joint_placement, joint_basis, joint_of
     g_rel = np.empty((rows, 4, 4))
     S_local = np.empty((rows, 6, 6))
     nu_local = np.empty((rows, 6))
+    psi, psi_dot, exp_psi, work = np.empty(6), np.empty(6), np.empty((4, 4)), np.empty((7, 6))
     for j in range(1, rows):
         if joint_kind[j] != JOINT_EXPONENTIAL:
             continue
         d, s = joint_dof[j], v_start[j]
-        B = np.ascontiguousarray(joint_basis[j, :, :d])
-        psi = joint_offset[j] + B @ q[s:s + d]
-        psi_dot = B @ dq[s:s + d]
-        compose_into(joint_placement[j], exp_se3(psi), g_rel[j])
-        S_local[j, :, :d] = tangent_se3(psi) @ B
-        nu_local[j] = tangent_se3_dot(psi, psi_dot) @ psi_dot
+        B = joint_basis[j]
+        for r in range(6):
+            psi[r], psi_dot[r] = joint_offset[j, r], 0.0
+            for k in range(d):
+                psi[r] += B[r, k] * q[s + k]
+                psi_dot[r] += B[r, k] * dq[s + k]
+        exp_se3_into(psi, exp_psi)
+        compose_into(joint_placement[j], exp_psi, g_rel[j])
+        for k in range(d):                  # columns T(psi) B_k, by actions on vectors
+            tangent_se3_into(psi, B[:, k], S_local[j, :, k], work)
+        tangent_se3_rate_into(psi, psi_dot, nu_local[j], work)
     return g_rel, S_local, nu_local
 
 

@@ -617,3 +617,86 @@ def tangent_se3_dot(xi, xi_dot):
     d3 = _mm(d2, a) + _mm(a2m, d)  # d(ad^3)/dt = d(ad^2) ad + ad^2 d(ad)
     d4 = _mm(d2, a2m) + _mm(a2m, d2)  # d(ad^4)/dt
     return ydot * (b1 * a + b2 * a2m + b3 * a3m + b4 * a4m) + a1 * d + a2 * d2 + a3 * d3 + a4 * d4
+
+
+# ---------------------------------------------------------------------------------------------
+# Allocation-free forms for the kernels: the same maps applied to vectors, written into outputs
+# ---------------------------------------------------------------------------------------------
+@numba.njit(cache=True, inline="always")
+def exp_se3_into(xi, out):
+    """out (4, 4) = exp_se3(xi) for a twist xi (6,), without allocating: R = I + A W + B W^2,
+    p = (I + B W + C W^2) v with W = hat3(w) and (W^2)_ij = w_i w_j - |w|^2 delta_ij."""
+    w0, w1, w2 = xi[3], xi[4], xi[5]
+    y = w0 * w0 + w1 * w1 + w2 * w2
+    A, B, C = _coef_abc(y)
+    w = (w0, w1, w2)
+    W = ((0.0, -w2, w1), (w2, 0.0, -w0), (-w1, w0, 0.0))
+    for i in range(3):
+        p = 0.0
+        for j in range(3):
+            square = w[i] * w[j] - (y if i == j else 0.0)
+            identity = 1.0 if i == j else 0.0
+            out[i, j] = identity + A * W[i][j] + B * square
+            p += (identity + B * W[i][j] + C * square) * xi[j]
+        out[i, 3] = p
+        out[3, i] = 0.0
+    out[3, 3] = 1.0
+
+
+@numba.njit(cache=True, inline="always")
+def _ad_into(x, y, out):
+    """out = ad(x) @ y for twists (6,) (as ``softloco.spatial.action.ad_twist_into``)."""
+    out[0] = x[4] * y[2] - x[5] * y[1] + x[1] * y[5] - x[2] * y[4]
+    out[1] = x[5] * y[0] - x[3] * y[2] + x[2] * y[3] - x[0] * y[5]
+    out[2] = x[3] * y[1] - x[4] * y[0] + x[0] * y[4] - x[1] * y[3]
+    out[3] = x[4] * y[5] - x[5] * y[4]
+    out[4] = x[5] * y[3] - x[3] * y[5]
+    out[5] = x[3] * y[4] - x[4] * y[3]
+
+
+@numba.njit(cache=True, inline="always")
+def tangent_se3_into(xi, x, out, work):
+    """out (6,) = tangent_se3(xi) @ x by four actions of ad(xi) on vectors (Horner:
+    ``x + A(a1 x + A(a2 x + A(a3 x + A a4 x)))``, A = ad(xi)), no 6x6 matrix. ``work`` is a
+    (2, 6) scratch; ``out`` must not be ``x``."""
+    a1, a2, a3, a4 = _coef_tangent(xi[3] * xi[3] + xi[4] * xi[4] + xi[5] * xi[5])
+    inner, outer = work[0], work[1]
+    for r in range(6):
+        inner[r] = a4 * x[r]
+    for coefficient in (a3, a2, a1):
+        _ad_into(xi, inner, outer)
+        for r in range(6):
+            inner[r] = coefficient * x[r] + outer[r]
+    _ad_into(xi, inner, outer)
+    for r in range(6):
+        out[r] = x[r] + outer[r]
+
+
+@numba.njit(cache=True, inline="always")
+def tangent_se3_rate_into(xi, xi_dot, out, work):
+    """out (6,) = tangent_se3_dot(xi, xi_dot) @ xi_dot, the velocity-product term of an
+    exponential joint, by nine actions of ad on vectors. With A = ad(xi), D = ad(xi_dot),
+    u_k = A^k xi_dot and D xi_dot = 0:
+    ``y' (b1 u1 + b2 u2 + b3 u3 + b4 u4) + a2 D u1 + a3 (D u2 + A D u1)
+    + a4 (D u3 + A D u2 + A^2 D u1)``, y = |w|^2 and b_k = da_k/dy. ``work`` is (7, 6)."""
+    y = xi[3] * xi[3] + xi[4] * xi[4] + xi[5] * xi[5]
+    y_dot = 2.0 * (xi[3] * xi_dot[3] + xi[4] * xi_dot[4] + xi[5] * xi_dot[5])
+    a1, a2, a3, a4 = _coef_tangent(y)
+    b1, b2, b3, b4 = _coef_tangent_dy(y)
+    u1, u2, u3, u4, w1, w2, z = work[0], work[1], work[2], work[3], work[4], work[5], work[6]
+    _ad_into(xi, xi_dot, u1)
+    _ad_into(xi, u1, u2)
+    _ad_into(xi, u2, u3)
+    _ad_into(xi, u3, u4)
+    _ad_into(xi_dot, u1, w1)
+    _ad_into(xi_dot, u2, w2)
+    _ad_into(xi_dot, u3, out)                       # w3, held in out
+    for r in range(6):
+        u4[r] = y_dot * (b1 * u1[r] + b2 * u2[r] + b3 * u3[r] + b4 * u4[r]) \
+            + a2 * w1[r] + a3 * w2[r] + a4 * out[r]
+    _ad_into(xi, w1, z)                             # A (a3 w1 + a4 w2 + A a4 w1)
+    for r in range(6):
+        z[r] = a3 * w1[r] + a4 * w2[r] + a4 * z[r]
+    _ad_into(xi, z, out)
+    for r in range(6):
+        out[r] += u4[r]

@@ -1,0 +1,55 @@
+"""Allocation-free actions of the SE(3) exponential and tangent used by the exponential-joint
+kernel, against the matrix forms of ``softloco.spatial.lie`` (themselves checked against
+series and finite differences in test_spatial.py) and against finite differences of the
+tangent along the joint's velocity, at angles from the series region to near 2 pi."""
+
+import numpy as np
+import pytest
+
+from softloco.spatial.lie import (
+    exp_se3,
+    exp_se3_into,
+    tangent_se3,
+    tangent_se3_dot,
+    tangent_se3_into,
+    tangent_se3_rate_into,
+)
+
+ANGLES = [0.0, 1e-9, 1e-4, 0.05, 0.5, 1.0, 2.0, 3.0, 5.0]
+
+
+def twist(rng, angle):
+    xi = rng.normal(size=6)
+    norm = np.linalg.norm(xi[3:])
+    xi[3:] *= angle / norm
+    return xi
+
+
+@pytest.mark.parametrize("angle", ANGLES)
+def test_vector_actions_equal_the_matrices(angle):
+    rng = np.random.default_rng(int(angle * 1000) + 1)
+    work = np.empty((7, 6))
+    for _ in range(20):
+        xi, xi_dot, x = twist(rng, angle), rng.normal(size=6), rng.normal(size=6)
+        g, out = np.empty((4, 4)), np.empty(6)
+        exp_se3_into(xi, g)
+        np.testing.assert_allclose(g, exp_se3(xi), rtol=0, atol=2e-15 * (1 + np.abs(xi).max()))
+        tangent_se3_into(xi, x, out, work)
+        np.testing.assert_allclose(out, tangent_se3(xi) @ x, rtol=0,
+                                   atol=1e-14 * np.abs(x).max() * (1 + angle))
+        tangent_se3_rate_into(xi, xi_dot, out, work)
+        reference = tangent_se3_dot(xi, xi_dot) @ xi_dot
+        np.testing.assert_allclose(out, reference, rtol=0,
+                                   atol=1e-13 * np.abs(xi_dot).max() ** 2 * (1 + angle) ** 2)
+
+
+@pytest.mark.parametrize("angle", [1e-3, 0.7, 2.5])
+def test_rate_is_the_derivative_of_the_tangent_along_the_velocity(angle):
+    """(d/dt T(xi + t xi_dot)) xi_dot by central differences (step 1e-5, error ~1e-10)."""
+    rng = np.random.default_rng(7)
+    xi, xi_dot = twist(rng, angle), rng.normal(size=6)
+    h = 1e-5
+    finite = (tangent_se3(xi + h * xi_dot) - tangent_se3(xi - h * xi_dot)) @ xi_dot / (2 * h)
+    out = np.empty(6)
+    tangent_se3_rate_into(xi, xi_dot, out, np.empty((7, 6)))
+    np.testing.assert_allclose(out, finite, atol=1e-8 * np.abs(finite).max())
