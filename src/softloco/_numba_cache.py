@@ -1,4 +1,5 @@
-"""Keep Numba's on-disk cache consistent with softloco's sources.
+"""Keep Numba's on-disk cache consistent with softloco's sources, and its performance advice
+out of users' consoles.
 
 Numba keys a cached function on the modification stamp of the file that defines it, not on the
 functions it calls: after an edit of ``dynamics/kernels.py``, a cached integrator loop that
@@ -9,7 +10,16 @@ scenario, a plot or the command line does not cost a recompilation.
 """
 
 import hashlib
+import warnings
 from pathlib import Path
+
+from numba.core.errors import NumbaPerformanceWarning
+
+# Numba advises, at compile time, that '@' is faster on contiguous arrays; softloco's kernels
+# apply '@' to small strided views on purpose (a copy would cost more than it saves), and the
+# advice is for their developers, not for users' consoles. Only warnings located in softloco's
+# own sources are silenced.
+warnings.filterwarnings("ignore", category=NumbaPerformanceWarning, module=r".*[/\\]softloco[/\\]")
 
 _ROOT = Path(__file__).resolve().parent
 _STAMP = _ROOT / "__pycache__" / "softloco-numba-sources.sha256"

@@ -20,7 +20,8 @@ class State:
     base_twist : (6,) array
         eta_0 = (g_0^-1 dg_0/dt)^vee, body frame, ``[v (m/s); w (rad/s)]``.
     q : (nq,) array
-        Joint coordinates (rad, m, or strain x length for strain joints).
+        Joint coordinates (rad, m; for the strain joints of beams, strains: 1/m for curvatures,
+        dimensionless for stretch and shear).
     dq : (nv,) array
         Joint velocities.
     """

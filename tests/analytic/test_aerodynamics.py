@@ -357,7 +357,7 @@ def hat6(xi):
 
 
 def coad(eta, wrench):
-    """ad_eta^T [P; L] = [-W x P; -V x P - W x L] (REFERENCE.md section 1)."""
+    """ad_eta^T [P; L] = [-W x P; -V x P - W x L] (docs/physics.md#conventions)."""
     V, W, P, L = eta[:3], eta[3:], wrench[:3], wrench[3:]
     return np.concatenate((-np.cross(W, P), -np.cross(V, P) - np.cross(W, L)))
 
@@ -612,7 +612,8 @@ def test_flapping_with_trailing_twist_lifts_with_zero_mean_drag():
     twist B sin(omega t) > 0 swings the trailing edge back (the chord d = -(sin theta, 0,
     cos theta)): nose-up at 90 - theta, lift up in both half-strokes (as for a nose-up plate in
     translation). Over a cycle the lift is positive and the signed drag -F.x averages to zero
-    (the half-strokes are mirror images in x). The mean lift stays below REFERENCE.md's bound
+    (the half-strokes are mirror images in x). The mean lift stays below the bound of
+    docs/physics.md#mav-parameters-and-figs-5-6
     for these wings (C_L = 1.8 everywhere at the stroke speed of the leading edge,
     ``2 rho 1.8 <(r_dot)^2> int c X^2 dX / 2`` with ``int c X^2 = pi c0 l^3 / 16``: 0.0431 N).
     Measured: mean lift 0.0351 N for both wings (0.81 of the bound), max 0.0781 N, min 0 (at the

@@ -1,6 +1,6 @@
 """Large-deflection statics and buckling of planar cantilevers against the elastica.
 
-Reference values (REFERENCE.md section 7) are tabulated to 5 decimals; an independent Kirchhoff
+Reference values (docs/physics.md#reference-values) are tabulated to 5 decimals; an independent Kirchhoff
 rod BVP (``beams.kirchhoff_rod``, scipy's solve_bvp) reproduces every one of them to its rounding
 (|difference| <= 0.5e-5) and serves as the exact solution for the convergence fits.
 Beam: EI = 1 N m^2, mu = 1 kg/m, l = 1 m, planar bending (K3, in the plane (s, n)); a load along

@@ -1,6 +1,6 @@
 """Small vibrations of discretized Cosserat beams against the classical beam solutions.
 
-Euler-Bernoulli bending (REFERENCE.md section 7): cantilever ``omega_n = (beta_n l)^2
+Euler-Bernoulli bending (docs/physics.md#reference-values): cantilever ``omega_n = (beta_n l)^2
 sqrt(EI / (mu l^4))`` with ``beta_n l = 1.875104, 4.694091, 7.854757`` and free-free
 ``4.730041, 7.853205``; uniform torsion of a cantilever ``omega_n = (2n - 1) (pi / 2l)
 sqrt(G J_t / (rho J_polar))``.
@@ -8,7 +8,8 @@ sqrt(G J_t / (rho J_polar))``.
 The discrete model carries the rotary inertia of its sections (a Rayleigh beam): the sections
 here are slender (r / l = 1e-3, a rotary-inertia shift of order (beta r)^2 / 4 < 2e-5, far below
 the discretization errors measured) so that the Euler-Bernoulli values apply. The clamped beams
-converge at second order (the root joint standing for [0, h/2], REFERENCE.md section 4); the
+converge at second order (the root joint standing for [0, h/2],
+docs/physics.md#geometrically-exact-discretization); the
 fitted orders are asserted.
 """
 

@@ -1,6 +1,6 @@
 """Floating Frame Approach (the paper's Sect. 5.1-5.2 and Appendix 2) against closed forms.
 
-1. The MAV wing of Sect. 7 (REFERENCE.md section 5: circular leading edge r = 2 mm,
+1. The MAV wing of Sect. 7 (docs/physics.md#mav-parameters: circular leading edge r = 2 mm,
    rho = 1400 kg/m^3, l = 0.07 m, G = 30 MPa, one torsion mode ``sin(pi X / 2l)``). The general
    quadrature of :func:`softloco.dynamics.modal.modal_terms` must give the constants of
    Appendix 2, computed here from their integral definitions in closed form,
@@ -26,7 +26,8 @@
    floating frame, ``d/dt dT/d eta = ad_eta^T dT/d eta + F`` and
    ``d/dt dT/d r_dot - dT/dr = Q``.
 
-3. Small vibrations of a clamped uniform beam (REFERENCE.md sections 3 and 7), from the forward
+3. Small vibrations of a clamped uniform beam (docs/physics.md#floating-frame-discretization,
+   docs/physics.md#reference-values), from the forward
    dynamics of the model with the base clamped (``base_acceleration = 0``): torsion
    ``(2n - 1)(pi / 2l) sqrt(G J_t / (rho I_p))``, stretching ``(2n - 1)(pi / 2l) sqrt(E / rho)``
    and Euler-Bernoulli bending in both planes. The modal body keeps the rotary inertia of its
@@ -64,7 +65,7 @@ def hat(w):
 
 
 def coad(eta):
-    """ad_eta^T with ad_eta = [[W^, V^], [0, W^]] (REFERENCE.md section 1)."""
+    """ad_eta^T with ad_eta = [[W^, V^], [0, W^]] (docs/physics.md#conventions)."""
     out = np.zeros((6, 6))
     out[:3, :3] = out[3:, 3:] = hat(eta[3:])
     out[:3, 3:] = hat(eta[:3])
@@ -186,7 +187,7 @@ def eq49(c, eta, theta, theta_dot):
 
 
 def test_appendix_2_constants_match_the_reference_table():
-    """The closed forms give the values printed in REFERENCE.md section 5 (to their digits),
+    """The closed forms give the values printed in docs/physics.md#mav-parameters (to their digits),
     and the first torsion frequency 522.80 Hz."""
     c = wing_constants()
     printed = {"mu0": 1.2315e-3, "mu_x0": 4.310e-5, "mu_xx0": 2.011e-6, "mu2": 2.463e-9,

@@ -1,12 +1,12 @@
 """Ambient flows (softloco.loads.flows) against closed forms.
 
-1. The von Karman street of Sect. 8 (eq. 38 with REFERENCE.md section 6, A1-A4): it is
+1. The von Karman street of Sect. 8 (eq. 38 with docs/physics.md#vortex-street, A1-A4): it is
    divergence-free; its vorticity is the regularized cores' ``Gamma_i r_c^2 / (pi s_i^2)``
    (s_i = r_i^2 + r_c^2), small away from the cores and ``Gamma / (pi r_c^2)`` at a core's centre;
    the analytic gradient and time derivative are the derivatives of the velocity; a long street
    carries each vortex at ``v_c = v_inf - (Gamma / 2L) tanh(pi D / L)`` (the velocity induced by
    the other vortices, the classical consistency of the street); the centreline mean is
-   ``v_inf - Gamma / L`` (REFERENCE.md section 7); the field translates rigidly at v_c.
+   ``v_inf - Gamma / L`` (docs/physics.md#reference-values); the field translates rigidly at v_c.
 2. CallableFlow: a linear strain ``v = (k x, -k y, 0)`` has the material acceleration
    ``(k^2 x, k^2 y, 0)``; its finite-difference derivatives match the analytic ones.
 3. GriddedFlow: cubic polynomials in (t, x, y, z) are reproduced exactly with their derivatives;
@@ -23,7 +23,7 @@ import pytest
 from softloco.errors import ModelError, StateError
 from softloco.loads.flows import CallableFlow, GriddedFlow, KarmanVortexStreet, UniformFlow
 
-V_INF, GAMMA, L, D = 0.57, 0.05, 0.208, 0.07  # REFERENCE.md section 6
+V_INF, GAMMA, L, D = 0.57, 0.05, 0.208, 0.07  # docs/physics.md#dead-fish-parameters
 
 
 def street_points(street, t, count, margin, rng, x=(-0.6, 0.6), y=(-0.1, 0.1)):

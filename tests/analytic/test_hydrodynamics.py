@@ -474,7 +474,7 @@ def test_energy_shed_into_the_wake():
     conserves energy, so the total energy (body + strips' fluid) falls at exactly the rate the
     tip wrench works in the relative motion, ``dE/dt = (eta_r^T M_f eta_r)(e1^T eta_r) / 2 < 0``
     (the report's ``wake_power``, integrated by Simpson's rule). The sign of eq. 44 printed in
-    REFERENCE.md would feed energy into the body instead."""
+    the paper (docs/physics.md#a8-sign-of-the-tail-wrench-eq-44) would feed energy into the body instead."""
     model = free_model(beam(stiffness=(1, 1, 1, 1, 1, 5e-3)), segments=3, gauss_points=4)
     load = ElongatedBodyHydrodynamics("fish")
     st0 = state(model, twist=[-0.3, 0.08, -0.05, 0.4, -0.3, 1.2], dq=[0.5, -1.0])

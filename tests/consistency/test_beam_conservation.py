@@ -1,5 +1,5 @@
 """Free-floating Cosserat beams: conservation of spatial momentum and energy, and the power
-balance with damping (REFERENCE.md section 7).
+balance with damping (docs/physics.md#reference-values).
 
 The time integration is a small Runge-Kutta-Munthe-Kaas method of order 4 written here on top
 of ``softloco.forward_dynamics`` (independent of softloco's integrators): over a step the base
@@ -28,7 +28,7 @@ def _hat(w):
 
 
 def _ad(twist):
-    """ad of a twist [v; w] (REFERENCE.md section 1): [[w^, v^], [0, w^]]."""
+    """ad of a twist [v; w] (docs/physics.md#conventions): [[w^, v^], [0, w^]]."""
     out = np.zeros((6, 6))
     out[:3, :3] = out[3:, 3:] = _hat(twist[3:])
     out[:3, 3:] = _hat(twist[:3])

@@ -1,6 +1,7 @@
 """Floating-frame (modal) bodies inside the mixed algorithm: FFA against GEA, conservation laws,
-power and momentum balances, and the inverse/forward/mixed round trips (REFERENCE.md sections
-2, 3 and 7).
+power and momentum balances, and the inverse/forward/mixed round trips
+(docs/physics.md#the-mixed-newton-euler-algorithm,
+docs/physics.md#floating-frame-discretization, docs/physics.md#reference-values).
 
 Time integration uses a small Runge-Kutta-Munthe-Kaas method of order 4 written here on top of
 ``softloco.mixed_dynamics`` (independent of softloco's integrators): over a step the base pose

@@ -71,7 +71,8 @@ def cantilever(segments=20, length=0.5, youngs_modulus=1e8, radius=0.01, density
     """A planar geometrically exact beam: rigid segments joined by revolute joints (bending K3).
 
     Segment j spans [j h, (j + 1) h] with its joint at its start; stiffness EI / h, the root
-    joint (at the clamp) 2 EI / h (second-order frequency convergence, REFERENCE.md section 4).
+    joint (at the clamp) 2 EI / h (second-order frequency convergence,
+    docs/physics.md#geometrically-exact-discretization).
     The base is the clamp: simulate with ``fixed_base=True``. Returns (model, EI, mass/length).
     """
     h = length / segments

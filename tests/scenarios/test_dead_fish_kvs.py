@@ -13,7 +13,7 @@ from softloco.scenarios import dead_fish_kvs as fish
 
 
 def test_surrogate_profile_masses():
-    """REFERENCE.md A6: about 40 g of body and 84 g of lateral added mass (rho pi b^2)."""
+    """docs/physics.md#a6-fish-profile: about 40 g of body and 84 g of lateral added mass (rho pi b^2)."""
     p = fish.FishParameters()
     X = np.linspace(0.0, p.length, 20001)
     body = np.trapezoid(p.density * math.pi * p.half_width(X) * p.half_height(X), X)
@@ -26,7 +26,7 @@ def test_surrogate_profile_masses():
 
 
 def test_street_timings():
-    """v_c = 0.4757 m/s and omega_s = 14.37 rad/s (REFERENCE.md section 6)."""
+    """v_c = 0.4757 m/s and omega_s = 14.37 rad/s (docs/physics.md#dead-fish-parameters)."""
     p = fish.FishParameters()
     assert p.vortex_speed == pytest.approx(0.4757, abs=1e-4)
     assert p.passage_frequency == pytest.approx(14.37, abs=0.01)

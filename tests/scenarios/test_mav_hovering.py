@@ -1,5 +1,5 @@
 """The hovering MAV scenario (Section 7): model, smoke run, command line, and the physics the
-paper reports, on the calibrated parameter set (REFERENCE.md section 5)."""
+paper reports, on the calibrated parameter set (docs/physics.md#mav-parameters)."""
 
 import json
 import math
@@ -13,7 +13,7 @@ from softloco.scenarios import mav_hovering as mav
 
 
 def test_model_matches_the_printed_parameters():
-    """Masses and inertias of the paper's Section 7 / REFERENCE.md section 5: body 8.6 g with
+    """Masses and inertias of the paper's Section 7 (docs/physics.md#mav-parameters): body 8.6 g with
     I_s = 1.473e-6 and I_a = 2.485e-7 kg m^2; each leading edge rho pi r^2 l = 1.2315 g."""
     p = mav.MavParameters.paper()
     model = mav.build_model(p)
@@ -90,7 +90,7 @@ def test_calibrated_mav_hovers_as_the_paper_reports():
 def test_printed_parameters_barely_twist():
     """Paper set: with G = 30 MPa the wing's twist is set by the quasi-static balance of the
     aerodynamic torque against k_tau = G I_p pi^2 / (8 l) = 1.329e-2 N m/rad: a degree or two,
-    far from the paper's 40 deg (REFERENCE.md section 5)."""
+    far from the paper's 40 deg (docs/physics.md#mav-parameters)."""
     p = mav.MavParameters.paper()
     k_tau = p.shear_modulus * math.pi * p.edge_radius**4 / 2 * math.pi**2 / (8 * p.span)
     assert k_tau == pytest.approx(1.329e-2, rel=1e-3)

@@ -1,6 +1,6 @@
 """Physical description of a Cosserat beam, independent of how it is discretized.
 
-Strain twist ``xi = (g^-1 dg/dX)^vee`` with components (REFERENCE.md section 1)
+Strain twist ``xi = (g^-1 dg/dX)^vee`` with components (docs/physics.md#conventions)
 ``0`` stretch, ``1`` shear along n, ``2`` shear along a, ``3`` twist K1, ``4`` bending K2 (in
 the plane (s, a), about n), ``5`` bending K3 (in the plane (s, n), about a). A straight beam at
 rest has ``xi0 = (1, 0, 0, 0, 0, 0)``. The rheology (eq. 4 with eq. 39 generalised to every free

@@ -8,7 +8,7 @@ free strain components and whose relative transformation is the exact SE(3) expo
 rigid translation by h (the straight rest part): the discrete beam is a polygon whose joints
 bend, twist, stretch and shear it, with no small-angle approximation.
 
-Second-order placement (REFERENCE.md section 4): node k stands for the strain of
+Second-order placement (docs/physics.md#geometrically-exact-discretization): node k stands for the strain of
 ``[X_k - h/2, X_k + h/2]`` (``L_k = h``) except the root node at a clamp, which stands for
 ``[0, h/2]`` (``L_0 = h/2``, i.e. twice the stiffness). A free end (no joint) carries no elastic strain
 over its last half segment, which is exact where the internal wrench vanishes there; its rest

@@ -118,7 +118,8 @@ def _strain_joints(model, layout):
 
 
 def beam_strains(model, state, beam):
-    """Strain twists ``xi`` (n, 6) at the strain joints' nodes, and the nodes' X (n,).
+    """The nodes' abscissae X (n,) m and the strain twists ``xi`` (n, 6) at the strain joints'
+    nodes, returned as ``(X, xi)``.
 
     ``xi = xi0 + (offset + L E q) / L``: the mean strain over the interval each node stands for.
     """

@@ -57,7 +57,7 @@ class Harmonic(TimeLaw):
     The ramp ``s(u) = 10 u^3 - 15 u^4 + 6 u^5``, ``u = t / ramp`` (clipped to [0, 1]), brings the
     motion in with zero position, velocity and acceleration at ``t = 0``; ``ramp = 0`` means no
     ramp (s = 1). The ramp multiplies the position, not the acceleration: a ramped acceleration
-    (the paper's printed choice) leaves a mean stroke offset (REFERENCE.md section 5).
+    (the paper's printed choice) leaves a mean stroke offset (docs/physics.md#stroke-ramp).
 
     Parameters
     ----------

@@ -98,8 +98,9 @@ class Trajectory:
         """Write every time series (and load report) as CSV columns, one row per sample.
 
         Columns are named ``series[component]``, e.g. ``q[hinge]``, ``base_twist[wz]``,
-        ``body_wrench[arm.fx]``, ``base_pose[p_x]``; the base pose is written as its position
-        and its rotation matrix entries ``R_ij``.
+        ``body_wrench[arm.fx]``; the base pose is written as its position ``base_position[x]``
+        (``y``, ``z``) and its rotation matrix entries ``base_rotation[R00]`` ... ``[R22]``
+        (row i, column j).
         """
         names, columns = ["time"], [self.time[:, None]]
         for name, array in self._csv_series():

@@ -13,7 +13,7 @@ Blade element (all vectors in the section frame; ``(V, W)`` the section's twist,
   the leading edge); its velocity relative to the air ``V_a = V + W x p - w``.
 * Blade-element practice: only the component in the section plane counts,
   ``U = V_a - (V_a . e1) e1`` (the spanwise flow carries no circulatory force).
-* Angle of attack (REFERENCE.md section 5): the angle between ``U`` and the chord *line*, folded
+* Angle of attack (docs/physics.md#angle-of-attack): the angle between ``U`` and the chord *line*, folded
   into [0, 90 deg]: with ``u_d = U.d`` and ``u_n = U.n``, ``n = e1 x d`` the plate normal,
   ``beta = atan2(|u_n|, |u_d|)``. A flat plate has no preferred edge or face, so the folded angle
   is all the coefficients see.

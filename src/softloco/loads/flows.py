@@ -9,7 +9,7 @@ Flows provided:
 
 - :class:`UniformFlow`: a uniform steady stream.
 - :class:`KarmanVortexStreet`: the paper's von Karman street (eq. 38, Sect. 8) with the
-  corrections A1-A4 of REFERENCE.md section 6, analytic derivatives, a Numba kernel.
+  corrections A1-A4 of docs/physics.md#vortex-street, analytic derivatives, a Numba kernel.
 - :class:`CallableFlow`: a user's velocity function; missing derivatives by central differences.
 - :class:`GriddedFlow`: gridded velocity data (2D or 3D, steady or unsteady) interpolated by a
   tensor-product cubic spline whose derivatives are exact derivatives of the interpolant.
@@ -161,7 +161,7 @@ class KarmanVortexStreet(AmbientFlow):
 
     The street lies in the world (x, y) plane and does not depend on z: the velocity has no z
     component and the gradient's z row and column are zero. The free stream ``free_stream``
-    v_inf (m/s) is along +x. Corrected per REFERENCE.md section 6:
+    v_inf (m/s) is along +x. Corrected per docs/physics.md#vortex-street:
 
     - A1: ``spacing`` L (m) is the streamwise spacing between consecutive vortices of one row,
       ``gap`` D (m) the distance between the two rows.

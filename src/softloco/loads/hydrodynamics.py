@@ -4,8 +4,8 @@ The reactive hydrodynamic load of the paper's Appendix 1.2 (eqs. 43-48, after Ca
 and Boyer 2013; Boyer et al. 2010, Candelier, Boyer and Leroyer 2011 in a fluid at rest) on a
 geometrically exact beam with elliptic sections, applied at the Gauss points of its segments.
 
-Notation (REFERENCE.md sections 1 and 6)
----------------------------------------
+Notation (docs/physics.md#conventions)
+--------------------------------------
 Section frame ``(s, n, a)`` at abscissa X, rotation R (section to world), origin O(X) on the
 axis; ``eta = (V, Omega)`` its twist (section frame); ``v_f``, ``G = grad v_f`` (world,
 ``G[i, j] = d v_i / d x_j``), ``d_t v_f`` (partial time derivative) the ambient flow at O(X);
@@ -52,7 +52,8 @@ at rest a rigid body obeys Kirchhoff's equations (impulse and energy conserved).
 Tip (wake) wrench, eq. 44, at X = l (``wake=True``)
 --------------------------------------------------
 ``F(l) = +(M_f eta_r)(e1^T eta_r) - (1/2)(eta_r^T M_f eta_r) e1``, ``F(0) = 0``, with M_f at X = l.
-SIGN: this is the opposite of the form given in REFERENCE.md (``-(M eta)(e1^T eta) + 1/2 ...``),
+SIGN: this is the opposite of eq. 44's usual form (``-(M eta)(e1^T eta) + 1/2 ...``;
+docs/physics.md#a8-sign-of-the-tail-wrench-eq-44),
 which is the correct one only for ``e1`` pointing from the tail into the body. Here e1 = s points
 from X = 0 (the nose, the reference frame) to X = l (the tail), and a fish swimming forward has
 ``e1^T eta_r < 0``. Independent checks fix the sign: the momentum balance (the wake
@@ -94,7 +95,8 @@ the section profiles.
 Cost of "derived" on a rounded nose. For ``a, b ~ sqrt(X)`` the strip density
 ``m_b + m_f2 ~ X`` vanishes at the nose while ``m~_a ~ X`` has a finite slope; integrating the
 coupling ``2 m~ W Omega3 ~ m~ d(W^2)/dX`` by parts shows an effective lateral density
-``m_b + m_f2 - dm~/dX``, negative over the first ~0.6 mm of the REFERENCE A6 fish (slender-body
+``m_b + m_f2 - dm~/dX``, negative over the first ~0.6 mm of the surrogate fish of
+docs/physics.md#a6-fish-profile (slender-body
 theory does not hold there). With 50 segments the nose segment's inertia stays positive but
 nearly singular (smallest/largest eigenvalue 4.5e-8, against 1.4e-6 with "none"): explicit
 methods then take ~10 times more steps (DOP853, 0.02 s of the A6 fish in still water: 16704

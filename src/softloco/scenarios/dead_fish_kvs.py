@@ -7,7 +7,7 @@ centreline is y = 0. The reference body is the nose segment (X = 0); at t = 0 th
 relative to the ground, its nose at the origin on the centreline, its body along +x (head
 upstream). Sections: ``s`` along the body, ``n`` lateral (world y at rest), ``a`` = world z.
 
-The fish's profile is not in the paper (REFERENCE.md A6): :class:`FishParameters` carries a
+The fish's profile is not in the paper (docs/physics.md#a6-fish-profile): :class:`FishParameters` carries a
 documented surrogate (about 40 g of body and 84 g of lateral added mass). The elongated-body
 theory is inviscid; an optional :class:`~softloco.loads.drag.ResistiveDrag` (off in the paper's
 setting) adds skin friction and form drag.

@@ -13,7 +13,7 @@ flight mirror-symmetric) and the long axis leans towards ``-n0``'s world image: 
 forward direction. In a wing's section frame ``s`` runs along the span, ``a`` is a0 and the
 chord lies along ``-a``: the twist about ``s`` gives the angle of attack.
 
-Two parameter sets (REFERENCE.md section 5): :meth:`MavParameters.paper`, as printed, whose
+Two parameter sets (docs/physics.md#mav-parameters): :meth:`MavParameters.paper`, as printed, whose
 wings barely twist (about 1.5 deg with G = 30 MPa) and whose weight (0.108 N) exceeds any lift
 the model can give (0.043 N); and :meth:`MavParameters.calibrated`, softer and lighter, which
 reproduces the paper's twist and lift (Figs 5a, 6) but not its climb (docs/reproduction.md).
@@ -79,7 +79,8 @@ class MavParameters:
     @classmethod
     def calibrated(cls):
         """A softer, lighter MAV: G = 0.8 MPa (first torsion mode near 85 Hz), which gives the
-        paper's twist (about 36 deg, lagging the stroke by about 77 deg), and a body of 0.86 g
+        paper's twist (measured over 10 cycles: 40.5 deg, lagging the stroke by 84.7 deg; the
+        paper shows about 40 and 78 deg), and a body of 0.86 g
         (the printed 8.6e-3 kg read as 0.86e-3 kg, so that the weight is within reach of the
         lift). Calibration and what it does not reproduce: docs/reproduction.md."""
         return cls(name="calibrated", body_mass=0.86e-3, shear_modulus=0.8e6)
@@ -164,7 +165,7 @@ def initial_state(model, p):
 
 def stroke_laws(p):
     """``r1 = -r2 = A cos(omega t)`` ramped in over ``p.ramp_cycles`` cycles (on the position:
-    REFERENCE.md section 5)."""
+    docs/physics.md#stroke-ramp)."""
     ramp = p.ramp_cycles * p.period
     return {STROKES[0]: Harmonic(p.amplitude, p.frequency, ramp=ramp),
             STROKES[1]: Harmonic(-p.amplitude, p.frequency, ramp=ramp)}

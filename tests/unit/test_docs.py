@@ -1,0 +1,218 @@
+"""The documentation stands alone and its code runs.
+
+1. Every relative markdown link of README.md and docs/*.md resolves: the target file exists and,
+   for ``file.md#anchor`` (or ``#anchor`` on the same page), the target page has a heading whose
+   GitHub slug is ``anchor``. Every backticked repository path (``src/...``, ``tests/...``,
+   ``benchmarks/...``, ``examples/...``, ``docs/...``) exists, and every ``path::name`` test
+   reference names a function defined in that file. ``docs/<page>.md#anchor`` citations in the
+   code (src, tests, benchmarks, examples) resolve too.
+2. No file of the project cites the physics notes that live outside it (the private reference and
+   architecture notes, or the folder next to the repository): the physics is in docs/physics.md.
+3. The Python code blocks of docs/tutorial.md run, in order, in one namespace, in a temporary
+   directory (they write result files). The first run compiles the Numba kernels the tutorial
+   uses (one to three minutes on a loaded 2-core machine); with the kernels cached the blocks run
+   in a few seconds.
+
+The checkers are plain functions; ``test_checkers_report_*`` feed them broken pages to show that
+the tests can fail.
+"""
+
+import ast
+import os
+import re
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+PAGES = [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md"))]
+TUTORIAL = ROOT / "docs" / "tutorial.md"
+
+FENCE = re.compile(r"^(```|~~~).*?^\1[^\n]*$", re.M | re.S)
+LINK = re.compile(r"!?\[[^\]]*\]\(([^)\s]+)(?:\s+\"[^\"]*\")?\)")
+BACKTICK = re.compile(r"`([^`\n]+)`")
+REPO_PATH = re.compile(
+    r"(?<![\w/.-])((?:src|tests|benchmarks|examples|docs)/[\w./-]*[\w/])(?:::([A-Za-z_]\w*))?")
+DOC_CITATION = re.compile(r"(?<![\w/.-])docs/([\w-]+\.md)(?:#([\w-]+))?")
+HEADING = re.compile(r"^#{1,6}\s+(.+?)\s*#*\s*$", re.M)
+
+
+def strip_fences(text):
+    """The markdown text without its fenced code blocks (their backticks are not markup)."""
+    return FENCE.sub("", text)
+
+
+def slug(heading):
+    """GitHub's anchor of a heading: inline markup dropped, lower case, punctuation removed
+    (letters, digits, '_', '-' and spaces kept), spaces to hyphens."""
+    text = re.sub(r"\[([^\]]*)\]\([^)]*\)", r"\1", heading)     # links keep their text
+    text = text.replace("`", "").strip().lower()
+    text = re.sub(r"[^\w\- ]", "", text)
+    return text.replace(" ", "-")
+
+
+def anchors(path):
+    """The anchors of the headings of a markdown file (repeated headings get -1, -2, ...)."""
+    seen, out = {}, set()
+    for heading in HEADING.findall(strip_fences(path.read_text(encoding="utf-8"))):
+        base = slug(heading)
+        count = seen.get(base, 0)
+        out.add(base if count == 0 else f"{base}-{count}")
+        seen[base] = count + 1
+    return out
+
+
+def defined_names(path):
+    """Names of the functions and classes defined in a Python file (at any depth)."""
+    tree = ast.parse(path.read_text(encoding="utf-8"))
+    return {node.name for node in ast.walk(tree)
+            if isinstance(node, ast.FunctionDef | ast.AsyncFunctionDef | ast.ClassDef)}
+
+
+def check_anchor(target, anchor, where, root=ROOT):
+    if target.suffix == ".md" and anchor and anchor not in anchors(target):
+        return [f"{where}: no heading with anchor #{anchor} in {target.relative_to(root)}"]
+    return []
+
+
+def check_repo_path(relative, name, where, root=ROOT):
+    path = root / relative
+    if not path.exists():
+        return [f"{where}: cited path {relative} does not exist"]
+    if name is not None:
+        if path.suffix != ".py" or not path.is_file():
+            return [f"{where}: {relative}::{name} does not cite a Python file"]
+        if name not in defined_names(path):
+            return [f"{where}: {relative} defines no {name}"]
+    return []
+
+
+def page_errors(page, root=ROOT):
+    """Broken links, anchors, cited paths and test references of one markdown page."""
+    text = strip_fences(page.read_text(encoding="utf-8"))
+    where = page.relative_to(root)
+    errors = []
+    for target in LINK.findall(text):
+        if re.match(r"^[a-z][a-z0-9+.-]*:", target):          # http:, https:, mailto:
+            continue
+        file_part, _, anchor = target.partition("#")
+        resolved = (page.parent / file_part).resolve() if file_part else page
+        if not resolved.exists():
+            errors.append(f"{where}: link target {target} does not exist")
+            continue
+        errors += check_anchor(resolved, anchor, where, root)
+    for span in BACKTICK.findall(text):
+        for relative, name in REPO_PATH.findall(span):
+            errors += check_repo_path(relative, name or None, where, root)
+    return errors
+
+
+def source_citation_errors(path, root=ROOT):
+    """``docs/<page>.md#anchor`` citations in a source file that do not resolve."""
+    errors = []
+    for page, anchor in DOC_CITATION.findall(path.read_text(encoding="utf-8")):
+        target = root / "docs" / page
+        if not target.exists():
+            errors.append(f"{path.relative_to(root)}: cites docs/{page}, which does not exist")
+        elif anchor and anchor not in anchors(target):
+            errors.append(f"{path.relative_to(root)}: no heading #{anchor} in docs/{page}")
+    return errors
+
+
+# spelled in pieces so that this file does not mention them itself
+FORBIDDEN = ("REFERENCE" + ".md", "ARCHITECTURE" + ".md", ".." + "/shared")
+TEXT_SUFFIXES = {".py", ".md", ".txt", ".toml", ".cfg", ".ini", ".json", ".yaml", ".yml", ".rst",
+                 ".urdf", ".sh"}
+PROJECT_PARTS = ("README.md", "docs", "src", "tests", "benchmarks", "examples")
+
+
+def project_files(part, root=ROOT):
+    base = root / part
+    if base.is_file():
+        return [base]
+    return sorted(p for p in base.rglob("*")
+                  if p.is_file() and p.suffix in TEXT_SUFFIXES and "__pycache__" not in p.parts)
+
+
+def forbidden_mentions(files, root=ROOT):
+    out = []
+    for path in files:
+        for number, line in enumerate(path.read_text(encoding="utf-8", errors="replace").splitlines(), 1):
+            out += [f"{path.relative_to(root)}:{number}: {word}" for word in FORBIDDEN if word in line]
+    return out
+
+
+def python_blocks(text):
+    """The code of the ```python fenced blocks of a markdown text, in order."""
+    return re.findall(r"^```python[ \t]*\n(.*?)^```[ \t]*$", text, re.M | re.S)
+
+
+# ---------------------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("page", PAGES, ids=lambda p: str(p.relative_to(ROOT)))
+def test_links_and_cited_paths_resolve(page):
+    errors = page_errors(page)
+    assert not errors, "\n".join(errors)
+
+
+@pytest.mark.parametrize("part", ("src", "tests", "benchmarks", "examples"))
+def test_code_cites_existing_doc_sections(part):
+    errors = []
+    for path in project_files(part):
+        if path.suffix == ".py":
+            errors += source_citation_errors(path)
+    assert not errors, "\n".join(errors)
+
+
+def test_new_pages_are_in_the_readme_index():
+    readme = (ROOT / "README.md").read_text(encoding="utf-8")
+    for page in ("physics.md", "validation.md", "tutorial.md"):
+        assert f"docs/{page}" in readme, page
+
+
+@pytest.mark.parametrize("part", PROJECT_PARTS)
+def test_no_file_cites_notes_outside_the_project(part):
+    mentions = forbidden_mentions(project_files(part))
+    assert not mentions, "cite docs/physics.md instead:\n" + "\n".join(mentions)
+
+
+def test_checkers_report_broken_links_anchors_paths_and_tests(tmp_path):
+    (tmp_path / "docs").mkdir()
+    (tmp_path / "tests").mkdir()
+    (tmp_path / "tests" / "test_x.py").write_text("def test_there():\n    pass\n")
+    (tmp_path / "docs" / "other.md").write_text("# Other page\n\n## Some `code` section, here\n")
+    page = tmp_path / "docs" / "page.md"
+    page.write_text(
+        "# Title\n\n[ok](other.md#some-code-section-here) [ok](#title) [bad](missing.md)\n"
+        "[bad anchor](other.md#nowhere) `tests/test_x.py::test_there` `tests/test_x.py::test_gone`\n"
+        "`src/absent.py`\n\n```python\n`src/in_a_code_block.py` is not markup\n```\n")
+    errors = page_errors(page, root=tmp_path)
+    assert len(errors) == 4, errors
+    assert any("missing.md" in e for e in errors) and any("#nowhere" in e for e in errors)
+    assert any("test_gone" in e for e in errors) and any("src/absent.py" in e for e in errors)
+    source = tmp_path / "module.py"
+    cited = "docs" + "/other.md"         # in pieces: this file's own citations are checked too
+    source.write_text(f'"""See {cited}#some-code-section-here and {cited}#gone."""\n')
+    assert len(source_citation_errors(source, root=tmp_path)) == 1
+
+
+def test_checkers_report_forbidden_mentions(tmp_path):
+    bad = tmp_path / "notes.md"
+    bad.write_text("fine\nsee " + FORBIDDEN[0] + " section 5\n")
+    assert forbidden_mentions([bad], root=tmp_path) == [f"notes.md:2: {FORBIDDEN[0]}"]
+
+
+def test_slugs_follow_github():
+    assert slug("A7. Couple of eq. 48") == "a7-couple-of-eq-48"
+    assert slug("Joint laws (`softloco.integrate.laws`)") == "joint-laws-softlocointegratelaws"
+    assert slug("1. Hovering MAV (Section 7)") == "1-hovering-mav-section-7"
+
+
+def test_tutorial_code_runs(tmp_path, monkeypatch):
+    blocks = python_blocks(TUTORIAL.read_text(encoding="utf-8"))
+    assert len(blocks) >= 4, "the tutorial lost its code blocks"
+    monkeypatch.chdir(tmp_path)
+    namespace = {"__name__": "__tutorial__"}
+    for number, code in enumerate(blocks, 1):
+        exec(compile(code, f"{TUTORIAL.name}, block {number}", "exec"), namespace)  # noqa: S102
+    assert os.path.exists(tmp_path / "swimmer.h5")
