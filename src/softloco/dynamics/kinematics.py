@@ -7,7 +7,7 @@ import numba
 import numpy as np
 
 from softloco.dynamics.kernels import tree_kinematics
-from softloco.dynamics.modal import modal_terms, section_motion
+from softloco.dynamics.modal import modal_terms
 from softloco.spatial.action import (
     Ad_inv_transpose_wrench_into,
     Ad_inv_twist_into,
@@ -128,12 +128,17 @@ def _modal_invariants(modal_index, modal_point_scalars, modal_point_inertia, mod
         world = np.empty(6)
         Ad_inv_transpose_wrench_into(poses[j], h, world)
         momentum += world
+        section = np.empty(3)
         for p in range(count):
-            h_p, _, _ = section_motion(scalars[p, 0], shapes[p, 0], shapes[p, 1], ne, r, dr)
+            # the section's centre in the floating frame: X e1 + Phi_d(X) r (eq. 15)
+            for k in range(3):
+                section[k] = scalars[p, 0] if k == 0 else 0.0
+                for a in range(ne):
+                    section[k] += shapes[p, 0, k, a] * r[a]
             mass = scalars[p, 1] * modal_point_inertia[first + p, 0, 0]
             for k in range(3):
-                first_moment[k] += mass * (poses[j, k, 0] * h_p[0, 3] + poses[j, k, 1] * h_p[1, 3]
-                                           + poses[j, k, 2] * h_p[2, 3] + poses[j, k, 3])
+                first_moment[k] += mass * (poses[j, k, 0] * section[0] + poses[j, k, 1] * section[1]
+                                           + poses[j, k, 2] * section[2] + poses[j, k, 3])
     return momentum, first_moment, kinetic, elastic
 
 
