@@ -116,4 +116,4 @@ def test_stale_temporary_files_are_removed(tmp_path):
     run(path)
     assert not stale.exists() and kept.exists()
     with h5py.File(path) as f:
-        assert f.attrs["format"] == "softloco-result"
+        assert f.attrs["format"].decode() == "softloco-result"

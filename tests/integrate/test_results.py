@@ -60,7 +60,7 @@ def test_write_read_back_and_csv(tmp_path):
     assert back.metadata["softloco_version"] == softloco.__version__
     assert back.metadata["parameters"]["laws"]["motions"]["left0"]["law"] == "Harmonic"
     with h5py.File(path, "r") as f:
-        assert f["series/q"].shape == (51, 8) and f["series/q"].attrs["unit"] == "rad or m"
+        assert f["series/q"].shape == (51, 8) and f["series/q"].attrs["unit"].decode() == "rad or m"
     rows = list(csv.reader(open(trajectory.to_csv(tmp_path / "run.csv"))))
     assert len(rows) == 52 and "q[left0]" in rows[0] and "kinetic_energy" in rows[0]
     column = rows[0].index("q[left0]")

@@ -1,8 +1,9 @@
 """Result files: a Trajectory (and a checkpoint of its run) in HDF5; layout in
 docs/result-files.md.
 
-Every array is a plain dataset and every text a UTF-8 string, so that any HDF5 tool (h5dump,
-HDFView, h5py, MATLAB's h5read) reads the file without softloco.
+Every array is a plain dataset and every text a fixed-length UTF-8 string (h5py reads bytes),
+so that any HDF5 >= 1.10 tool (h5dump, HDFView, h5py, MATLAB's h5read) reads the file without
+softloco; metadata and arrays carry checksums, so a corrupted file is refused, not misread.
 """
 
 import json
@@ -28,7 +29,6 @@ FORMAT_VERSION = 1
 _STATISTICS = ("steps", "rejected", "rhs_evaluations", "jacobians", "lu_decompositions",
                "wall_time")
 _CARRY = ("anchor", "y", "f", "scalars", "counters", "jac", "sol")
-_STRING = h5py.string_dtype()
 
 
 def save_result(trajectory, path, overwrite=False):
@@ -85,7 +85,7 @@ def _unfit_kind(path):
         return "a FIFO, a device or a socket"
     try:
         with h5py.File(path, "r") as f:
-            if f.attrs.get("format") == FORMAT:
+            if _text(f.attrs.get("format", "")) == FORMAT:
                 return ""
     except Exception:   # noqa: BLE001 (any unreadable file is simply not a result file)
         pass
@@ -94,10 +94,13 @@ def _unfit_kind(path):
 
 def _write(path, trajectory, run):
     """Write to a new temporary file next to ``path``, then rename it onto ``path``; on any
-    failure remove the temporary file and raise :class:`OutputError` naming ``output``."""
+    failure remove the temporary file and raise :class:`OutputError` naming ``output``.
+
+    The file format is HDF5 1.10's (read by any HDF5 >= 1.10 tool), whose metadata carry
+    checksums: a corrupted file is refused by HDF5 instead of being misread."""
     temporary = path.with_name(f".{path.name}.{os.getpid()}.{uuid.uuid4().hex[:8]}.tmp")
     try:
-        with h5py.File(temporary, "w-") as f:
+        with h5py.File(temporary, "w-", libver=("v110", "v110")) as f:
             _write_trajectory(f, trajectory)
             if run is not None:
                 _write_checkpoint_group(f, run)
@@ -135,27 +138,26 @@ def _running(pid):
 def _write_trajectory(f, trajectory):
     from softloco import __version__
 
-    f.attrs["format"] = FORMAT
+    f.attrs["format"] = _fixed(FORMAT)
     f.attrs["format_version"] = FORMAT_VERSION
-    f.attrs["softloco_version"] = __version__
-    f.attrs["created"] = datetime.now(UTC).isoformat(timespec="seconds")
-    f.attrs["status"] = trajectory.status
-    f.attrs["message"] = trajectory.message
+    f.attrs["softloco_version"] = _fixed(__version__)
+    f.attrs["created"] = _fixed(datetime.now(UTC).isoformat(timespec="seconds"))
+    f.attrs["status"] = _fixed(trajectory.status)
+    f.attrs["message"] = _fixed(trajectory.message)
     series = f.create_group("series")
     for name, (unit, description) in SERIES.items():
-        dataset = series.create_dataset(name, data=getattr(trajectory, name))
-        dataset.attrs["unit"] = unit
-        dataset.attrs["description"] = description
+        dataset = _dataset(series, name, getattr(trajectory, name))
+        dataset.attrs["unit"] = _fixed(unit)
+        dataset.attrs["description"] = _fixed(description)
     reports = f.create_group("load_reports")
     for name, array in trajectory.load_reports.items():
-        reports.create_dataset(name, data=np.asarray(array))
-    f.create_dataset("body_names", data=list(trajectory.body_names), dtype=_STRING)
-    f.create_dataset("coordinate_names", data=list(trajectory.coordinate_names), dtype=_STRING)
+        _dataset(reports, name, array)
+    _dataset(f, "body_names", _fixed_array(trajectory.body_names))
+    _dataset(f, "coordinate_names", _fixed_array(trajectory.coordinate_names))
     statistics = f.create_group("statistics")
     for name in _STATISTICS:
         statistics.attrs[name] = getattr(trajectory.statistics, name)
-    f.create_dataset("metadata", data=json.dumps(trajectory.metadata, default=_json_default),
-                     dtype=_STRING)
+    _dataset(f, "metadata", _fixed(json.dumps(trajectory.metadata, default=_json_default)))
     model = trajectory.metadata.get("model", {})
     if model:
         group = f.create_group("model")
@@ -163,8 +165,29 @@ def _write_trajectory(f, trajectory):
             entry = group.create_group(body["name"])
             for key, value in body.items():
                 if value is not None and key != "name":
-                    entry.attrs[key] = value
+                    entry.attrs[key] = _fixed(value) if isinstance(value, str) else value
         group.attrs["gravity"] = model["gravity"]
+
+
+def _fixed(text):
+    """``text`` as a fixed-length UTF-8 byte string (stored in the object header, under its
+    checksum, unlike variable-length strings)."""
+    data = text.encode()
+    return np.array(data, dtype=h5py.string_dtype("utf-8", max(len(data), 1)))
+
+
+def _fixed_array(texts):
+    """(n,) fixed-length UTF-8 byte strings."""
+    data = [text.encode() for text in texts]
+    return np.array(data, dtype=h5py.string_dtype("utf-8", max(map(len, data), default=1) or 1))
+
+
+def _dataset(group, name, data):
+    """A dataset of ``data``, chunked with a Fletcher-32 checksum when it has elements (HDF5
+    then refuses flipped bytes in it)."""
+    data = np.asarray(data)
+    checked = dict(chunks=True, fletcher32=True) if data.ndim and data.size else {}
+    return group.create_dataset(name, data=data, **checked)
 
 
 def _json_default(value):
@@ -177,10 +200,10 @@ def _json_default(value):
 
 def _write_checkpoint_group(f, run):
     group = f.create_group("checkpoint")
-    group.attrs["fingerprint"] = run.fingerprint
+    group.attrs["fingerprint"] = _fixed(run.fingerprint)
     group.attrs["wall_time"] = run.wall_time
     for name in _CARRY:
-        group.create_dataset(name, data=getattr(run.carry, name))
+        _dataset(group, name, getattr(run.carry, name))
 
 
 def _open(path):
@@ -197,7 +220,8 @@ def _open(path):
         raise field_error(SoftlocoError, "path", str(path), f"not an HDF5 file ({error})") from None
     try:
         with _reading(path):
-            if f.attrs.get("format") != FORMAT or f.attrs.get("format_version") != FORMAT_VERSION:
+            if _text(f.attrs.get("format", "")) != FORMAT or \
+                    f.attrs.get("format_version") != FORMAT_VERSION:
                 raise _fail(path, f"not a {FORMAT} file of version {FORMAT_VERSION}")
     except SoftlocoError:
         f.close()
@@ -256,7 +280,8 @@ def _strings(f, name, path):
     dataset = _item(f, name, h5py.Dataset, path)
     if dataset.ndim != 1 or h5py.check_string_dtype(dataset.dtype) is None:
         raise _fail(path, f"{name!r} must be a 1-D array of strings")
-    check_allocation(dataset.size * 256, "path", str(path), SoftlocoError)
+    check_allocation(dataset.size * max(dataset.dtype.itemsize, 256), "path", str(path),
+                     SoftlocoError)
     return tuple(_text(value) for value in dataset[()])
 
 
@@ -327,6 +352,7 @@ def load_result(path):
         metadata = _item(f, "metadata", h5py.Dataset, path)
         if metadata.shape != () or h5py.check_string_dtype(metadata.dtype) is None:
             raise _fail(path, "'metadata' must be one string")
+        check_allocation(metadata.dtype.itemsize, "path", str(path), SoftlocoError)
         metadata = json.loads(_text(metadata[()]))
         if not isinstance(metadata, dict):
             raise _fail(path, "'metadata' must be a JSON object")
