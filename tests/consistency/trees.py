@@ -14,9 +14,12 @@ def random_pose(rng, scale=0.3):
 
 
 def random_inertia(rng):
+    """A physical random inertia: ``tr(S) I - S`` of a random second moment S of the mass."""
     a = rng.normal(size=(3, 3))
+    second_moment = a @ a.T * 0.01 + np.eye(3) * 1e-3
     return softloco.RigidInertia(
-        rng.uniform(0.1, 2.0), rng.normal(0.0, 0.1, 3), a @ a.T * 0.01 + np.eye(3) * 1e-3
+        rng.uniform(0.1, 2.0), rng.normal(0.0, 0.1, 3),
+        np.trace(second_moment) * np.eye(3) - second_moment
     )
 
 
