@@ -179,3 +179,13 @@ def test_resume_refuses_a_checkpoint_of_the_wrong_shape(model, result, tmp_path)
     path = tampered(result, tmp_path, lambda f: _replace(f, "checkpoint/y", np.zeros(3)))
     expect(softloco.SoftlocoError, lambda: run(model, output=path, resume=True), "'y'",
            "shape")
+
+
+@pytest.mark.parametrize("value", [None, "1", (1.0, 2.0)])
+def test_user_laws_returning_garbage_are_named(model, value):
+    from softloco.integrate import UserMotion, UserTorque
+
+    expect(softloco.StateError, lambda: run(model, torques={"left0": UserTorque(
+        lambda t, q, dq, pose, twist: value)}), "UserTorque function", "a number")
+    expect(softloco.StateError, lambda: run(model, motions={"left0": UserMotion(
+        lambda t: value)}), "UserMotion function", "three numbers")

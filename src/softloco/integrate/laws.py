@@ -23,7 +23,7 @@ import numba
 import numpy as np
 from scipy.interpolate import CubicSpline
 
-from softloco.errors import ModelError, field_error
+from softloco.errors import ModelError, StateError, field_error
 from softloco.validation import as_number
 
 LAW_HARMONIC = 0
@@ -428,7 +428,14 @@ def evaluate_python_laws(laws, t):
     """Values ``(r, r_dot, r_ddot)`` (len(laws), 3) of the :class:`UserMotion` laws at ``t``."""
     out = np.empty((len(laws), 3))
     for k, law in enumerate(laws):
-        out[k] = law.function(t)
+        value = law.function(t)
+        try:
+            if value is None or isinstance(value, str | bytes):   # (NumPy would store them)
+                raise TypeError
+            out[k] = value
+        except (TypeError, ValueError):
+            raise field_error(StateError, "UserMotion function", value,
+                              "must return three numbers (r, r_dot, r_ddot)") from None
     return out
 
 

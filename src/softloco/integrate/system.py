@@ -36,6 +36,7 @@ import numpy as np
 
 from softloco.dynamics.kernels import mixed_dynamics_kernel, tree_kinematics
 from softloco.dynamics.kinematics import _invariants
+from softloco.errors import StateError, field_error
 from softloco.integrate.laws import (
     apply_motions,
     evaluate_python_laws,
@@ -105,7 +106,12 @@ class PythonInputs:
             array.setflags(write=False)
         wrench, added, tau = sum_loads(self.loads, t, self.model, poses, body_twists, q, dq)
         for dof, law in self.python_torques:
-            tau[dof] += law.function(t, q, dq, base_pose, base_twist)
+            value = law.function(t, q, dq, base_pose, base_twist)
+            try:
+                tau[dof] += value
+            except (TypeError, ValueError):
+                raise field_error(StateError, f"UserTorque function of coordinate {dof}", value,
+                                  "must return a number (N m or N)") from None
         return (np.zeros((0, 6)) if wrench is None else wrench,
                 np.zeros((0, 6, 6)) if added is None else added, tau)
 
