@@ -83,3 +83,26 @@ def test_bad_abscissae_and_names_are_refused():
         beam_shape(model, state, "edge", [math.nan])
     with pytest.raises(ModelError, match="beam"):
         beam_shape(model, state, "hub")
+
+
+def test_series_equal_the_single_state_readout():
+    """beam_shape_series gives, sample by sample, beam_shape's frames (world) and those frames
+    in the root clamp frame (relative), for both discretizations; beam_length is the rest
+    length of either."""
+    rng = np.random.default_rng(5)
+    for discretization in (GeometricallyExact(segments=6), FloatingFrame(CantileverModes(LENGTH, torsion=1))):
+        model = model_with(discretization)
+        assert softloco.bodies.beam_length(model, "edge") == LENGTH
+        base = PLACEMENT.copy()
+        trajectory = softloco.simulate(
+            model, softloco.State(base, rng.normal(0, 0.3, 6), rng.normal(0, 0.5, model.nq),
+                                  rng.normal(0, 0.5, model.nv)), 0.002, samples=3, progress=False)
+        X = np.array([0.0, 0.07, LENGTH])
+        X_out, world = softloco.bodies.beam_shape_series(model, trajectory, "edge", X)
+        _, relative = softloco.bodies.beam_shape_series(model, trajectory, "edge", X, relative=True)
+        np.testing.assert_array_equal(X_out, X)
+        for i in range(len(trajectory)):
+            state = trajectory.state(i)
+            np.testing.assert_allclose(world[i], beam_shape(model, state, "edge", X).frames, atol=1e-14)
+            np.testing.assert_allclose(beam_root_frame(model, state, "edge") @ relative[i], world[i],
+                                       atol=1e-14)

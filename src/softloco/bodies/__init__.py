@@ -7,8 +7,10 @@ from softloco.bodies.modes import CantileverModes, RitzPolynomials, TabulatedMod
 from softloco.bodies.numerical_modes import NumericalModes
 from softloco.bodies.readout import (
     BeamShape,
+    beam_length,
     beam_root_frame,
     beam_shape,
+    beam_shape_series,
     beam_strains,
     elastic_energy,
     internal_wrench,
@@ -22,6 +24,7 @@ ModelBuilder.default_discretization = GeometricallyExact
 __all__ = [
     "STRAIN_NAMES", "STRAIN_PRESETS", "Beam", "BeamLayout", "BeamShape", "CantileverModes",
     "CircularSection", "EllipticSection", "FloatingFrame", "GeometricallyExact", "NumericalModes",
-    "RitzPolynomials", "TabulatedModes", "beam_root_frame", "beam_shape", "beam_strains", "elastic_energy",
+    "RitzPolynomials", "TabulatedModes", "beam_length", "beam_root_frame", "beam_shape",
+    "beam_shape_series", "beam_strains", "elastic_energy",
     "internal_wrench",
 ]

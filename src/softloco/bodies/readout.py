@@ -6,6 +6,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from softloco.bodies.beam import STRAIGHT
+from softloco.dynamics.kernels import tree_kinematics
 from softloco.dynamics.kinematics import forward_kinematics, invariants
 from softloco.errors import ModelError, field_error
 from softloco.spatial.lie import exp_se3, exp_so3
@@ -31,35 +32,80 @@ def beam_shape(model, state, beam, X=None):
     ``g @ h(X)``, ``h = [[exp((Phi_r(X) r)^), X e1 + Phi_d(X) r], [0, 1]]`` (the section
     kinematics of the dynamics); X defaults to 21 evenly spaced sections.
     """
-    modal = _modal_body_index(model, beam)
-    if modal is not None:
-        length = model.modal_bodies[modal].length
-        default = np.linspace(0.0, length, 21)
-    else:
-        layout = model.beam_layout(beam)
-        length = layout.beam.length
-        default = np.append(np.arange(len(layout.segment_bodies)) * layout.h, length)
-    X = default if X is None else np.atleast_1d(np.asarray(X, dtype=float))
-    if X.ndim != 1 or not np.all(np.isfinite(X)) or np.any(X < 0.0) \
-            or np.any(X > length * (1 + 1e-12)):
-        raise field_error(ModelError, "X", X.tolist(), f"must lie in [0, {length}]")
-    poses = forward_kinematics(model, state).body_pose
-    frames = (_modal_section_frames(model, state, modal, poses[modal], X) if modal is not None
-              else _segment_section_frames(layout, model, poses, X))
-    return BeamShape(X, frames[:, :3, 3].copy(), frames)
+    sections = _Sections(model, beam, X)
+    frames = sections.frames(forward_kinematics(model, state).body_pose, state.q)
+    return BeamShape(sections.X, frames[:, :3, 3].copy(), frames)
+
+
+def beam_shape_series(model, trajectory, beam, X=None, relative=False):
+    """Section frames of ``beam`` at abscissae ``X`` at every sample of ``trajectory``: ``(X
+    (n,), frames (ns, n, 4, 4))``, world frames, or in the beam's root clamp frame
+    (:func:`beam_root_frame`) if ``relative``. The frames of :func:`beam_shape`, with the
+    modal shapes evaluated once for the whole series."""
+    sections = _Sections(model, beam, X)
+    out = np.empty((len(trajectory), sections.X.size, 4, 4))
+    for i in range(len(trajectory)):
+        poses = tree_kinematics(*model.kinematics_arrays, trajectory.base_pose[i],
+                                trajectory.base_twist[i], trajectory.q[i], trajectory.dq[i])[0]
+        out[i] = sections.frames(poses, trajectory.q[i])
+        if relative:
+            out[i] = np.linalg.inv(sections.root(poses)) @ out[i]
+    return sections.X, out
 
 
 def beam_root_frame(model, state, beam):
     """World frame (4, 4) of ``beam``'s root clamp: its parent's frame at the beam's placement
     (the section at X = 0 before any strain: a geometrically exact beam's root node carries
     the deformation of [0, h/2], a modal body's clamped modes none)."""
-    modal = _modal_body_index(model, beam)
-    first = (modal if modal is not None
-             else model.body_index(model.beam_layout(beam).segment_bodies[0]))
-    poses = forward_kinematics(model, state).body_pose
-    if model.parent[first] < 0:
-        raise field_error(ModelError, "beam", beam, "is the free reference body: it has no clamp")
-    return poses[model.parent[first]] @ model.joint_placement[first]
+    return _Sections(model, beam, None).root(forward_kinematics(model, state).body_pose)
+
+
+def beam_length(model, beam):
+    """Rest length (m) of ``beam``, of either discretization."""
+    return _Sections(model, beam, None).length
+
+
+class _Sections:
+    """Sections of a beam of either discretization at checked abscissae X (n,) m."""
+
+    def __init__(self, model, beam, X):
+        self.model, self.modal = model, _modal_body_index(model, beam)
+        if self.modal is not None:
+            length = model.modal_bodies[self.modal].length
+            default = np.linspace(0.0, length, 21)
+            self.first = self.modal
+        else:
+            self.layout = model.beam_layout(beam)
+            length = self.layout.beam.length
+            default = np.append(np.arange(len(self.layout.segment_bodies)) * self.layout.h,
+                                length)
+            self.first = model.body_index(self.layout.segment_bodies[0])
+        self.X = default if X is None else np.atleast_1d(np.asarray(X, dtype=float))
+        self.length = length
+        if self.X.ndim != 1 or not np.all(np.isfinite(self.X)) or np.any(self.X < 0.0) \
+                or np.any(self.X > length * (1 + 1e-12)):
+            raise field_error(ModelError, "X", self.X.tolist(), f"must lie in [0, {length}]")
+        if self.modal is not None:
+            self.shapes = model.modal_bodies[self.modal].basis.evaluate(self.X)[:2]
+            self.modes = model.joint_slice(f"{model.body_names[self.modal]}.modes")
+        if model.parent[self.first] < 0:
+            self.clamp = None
+            self.beam = beam
+        else:
+            self.clamp = model.joint_placement[self.first]
+
+    def frames(self, poses, q):
+        """World frames (n, 4, 4) of the sections, from the body poses (nb, 4, 4) and q."""
+        if self.modal is not None:
+            return _modal_section_frames(self.shapes, q[self.modes], poses[self.modal], self.X)
+        return _segment_section_frames(self.layout, self.model, poses, self.X)
+
+    def root(self, poses):
+        """World frame (4, 4) of the root clamp."""
+        if self.clamp is None:
+            raise field_error(ModelError, "beam", self.beam,
+                              "is the free reference body: it has no clamp")
+        return poses[self.model.parent[self.first]] @ self.clamp
 
 
 def _modal_body_index(model, beam):
@@ -73,11 +119,9 @@ def _modal_body_index(model, beam):
     return j
 
 
-def _modal_section_frames(model, state, j, pose, X):
-    body = model.modal_bodies[j]
-    modes = model.joint_slice(f"{model.body_names[j]}.modes")
-    r = state.q[modes]
-    Phi_d, Phi_r = body.basis.evaluate(X)[:2]
+def _modal_section_frames(shapes, r, pose, X):
+    """g h(X) (n, 4, 4) for the modal shapes (Phi_d, Phi_r) (n, 3, ne) at X and coordinates r."""
+    Phi_d, Phi_r = shapes
     frames = np.empty((X.size, 4, 4))
     for n in range(X.size):
         h = np.eye(4)

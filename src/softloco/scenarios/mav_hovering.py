@@ -25,7 +25,7 @@ from dataclasses import asdict, dataclass, replace
 import numpy as np
 
 from softloco.bodies import Beam, CantileverModes, CircularSection, FloatingFrame, GeometricallyExact
-from softloco.bodies.readout import beam_root_frame, beam_shape
+from softloco.bodies.readout import beam_length, beam_shape, beam_shape_series
 from softloco.errors import ModelError, field_error
 from softloco.integrate import Harmonic, simulate
 from softloco.loads.aerodynamics import QuasiSteadyAerodynamics
@@ -187,14 +187,12 @@ def aerodynamic_loads(p, coefficients="paper", rotational=False, added_mass=Fals
 
 def tip_twist(model, trajectory, wing):
     """Twist angle (ns,) rad of the wing's tip section about the span, relative to its root
-    clamp (either wing model, from :func:`~softloco.bodies.beam_shape`), unwrapped in time."""
-    angles = np.empty(len(trajectory))
-    for i in range(len(trajectory)):
-        state = trajectory.state(i)
-        tip = beam_shape(model, state, wing).frames[-1]           # the last section is the tip
-        R = beam_root_frame(model, state, wing)[:3, :3].T @ tip[:3, :3]
-        angles[i] = math.atan2(R[2, 1], R[1, 1])
-    return np.unwrap(angles)
+    clamp (either wing model, from :func:`~softloco.bodies.beam_shape_series`), unwrapped in
+    time."""
+    _, frames = beam_shape_series(model, trajectory, wing, [beam_length(model, wing)],
+                                  relative=True)
+    R = frames[:, 0, :3, :3]
+    return np.unwrap(np.arctan2(R[:, 2, 1], R[:, 1, 1]))
 
 
 def section_frames(model, state, wing, X):
