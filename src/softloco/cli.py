@@ -252,14 +252,30 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2, f"softloco: error: {message} (see '{self.prog} --help')\n")
 
 
+def announce_first_compilation():
+    """Print one line when this run will compile the kernels (their on-disk Numba cache does
+    not exist yet: the first run after installing or upgrading), so that the wait is explained."""
+    from softloco.integrate.driver import advance
+
+    try:
+        index = advance._cache._cache_file._index_path      # Numba's cache of the step loop
+    except AttributeError:                                   # another Numba layout: say nothing
+        return
+    if not os.path.exists(index):
+        print("softloco: compiling the kernels (first run only; a few minutes on a small "
+              "machine)", flush=True)
+
+
 def main(argv=None):
     """Entry point of the ``softloco`` command."""
+    from softloco import __version__
     parser = _Parser(
         prog="softloco",
         description="Locomotion dynamics of bio-inspired robots with soft appendages "
                     "(Boyer, Porez, Morsli, Morel 2016). 'softloco run SCENARIO --help' lists a "
                     "scenario's options.",
     )
+    parser.add_argument("--version", action="version", version=f"softloco {__version__}")
     commands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     demo = commands.add_parser(
         "demo", help="release a free-floating branching chain in space and report momentum drift",
@@ -278,6 +294,7 @@ def main(argv=None):
 
     try:
         _check_arguments(args)
+        announce_first_compilation()
         return args.handler(args)
     except SoftlocoError as error:
         # bad input or a diverged run: say what, without a traceback; a diverged run's samples

@@ -57,3 +57,28 @@ def test_argparse_errors_are_one_line_too(capsys):
     err = capsys.readouterr().err
     assert info.value.code == 2 and err.count("\n") == 1
     assert err.startswith("softloco: error: argument --duration")
+
+
+def test_version(capsys):
+    import softloco
+
+    with pytest.raises(SystemExit) as done:
+        main(["--version"])
+    assert done.value.code == 0
+    assert capsys.readouterr().out.strip() == f"softloco {softloco.__version__}"
+
+
+def test_first_compilation_is_announced_in_one_line(capsys, monkeypatch):
+    """The line appears when the integrator loop's Numba cache index is not on disk, and not
+    when it is."""
+    import softloco.cli as cli
+    from softloco.integrate.driver import advance
+
+    index = advance._cache._cache_file._index_path
+    monkeypatch.setattr(cli.os.path, "exists", lambda path: path != index)
+    cli.announce_first_compilation()
+    printed = capsys.readouterr().out.splitlines()
+    assert len(printed) == 1 and "compiling the kernels (first run only" in printed[0]
+    monkeypatch.setattr(cli.os.path, "exists", lambda path: True)
+    cli.announce_first_compilation()
+    assert capsys.readouterr().out == ""
