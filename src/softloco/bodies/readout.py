@@ -8,8 +8,9 @@ import numpy as np
 from softloco.bodies.beam import STRAIGHT
 from softloco.dynamics.kernels import tree_kinematics
 from softloco.dynamics.kinematics import forward_kinematics, invariants
+from softloco.dynamics.modal import section_motion
 from softloco.errors import ModelError, field_error
-from softloco.spatial.lie import exp_se3, exp_so3
+from softloco.spatial.lie import exp_se3
 
 
 @dataclass(frozen=True)
@@ -88,11 +89,8 @@ class _Sections:
         if self.modal is not None:
             self.shapes = model.modal_bodies[self.modal].basis.evaluate(self.X)[:2]
             self.modes = model.joint_slice(f"{model.body_names[self.modal]}.modes")
-        if model.parent[self.first] < 0:
-            self.clamp = None
-            self.beam = beam
-        else:
-            self.clamp = model.joint_placement[self.first]
+        self.beam = beam
+        self.clamp = None if model.parent[self.first] < 0 else model.joint_placement[self.first]
 
     def frames(self, poses, q):
         """World frames (n, 4, 4) of the sections, from the body poses (nb, 4, 4) and q."""
@@ -120,16 +118,12 @@ def _modal_body_index(model, beam):
 
 
 def _modal_section_frames(shapes, r, pose, X):
-    """g h(X) (n, 4, 4) for the modal shapes (Phi_d, Phi_r) (n, 3, ne) at X and coordinates r."""
+    """g h(X) (n, 4, 4) for the modal shapes (Phi_d, Phi_r) (n, 3, ne) at X and coordinates r,
+    h the section pose of the dynamics (:func:`~softloco.dynamics.modal.section_motion`)."""
     Phi_d, Phi_r = shapes
-    frames = np.empty((X.size, 4, 4))
-    for n in range(X.size):
-        h = np.eye(4)
-        h[:3, :3] = exp_so3(Phi_r[n] @ r)
-        h[:3, 3] = Phi_d[n] @ r
-        h[0, 3] += X[n]
-        frames[n] = pose @ h
-    return frames
+    rest = np.zeros(r.size)
+    return np.stack([pose @ section_motion(x, d, w, r.size, r, rest)[0]
+                     for x, d, w in zip(X, Phi_d, Phi_r, strict=True)])
 
 
 def _segment_section_frames(layout, model, poses, X):

@@ -29,6 +29,8 @@ from fractions import Fraction
 import numba
 import numpy as np
 
+from softloco.spatial.action import ad_twist_into
+
 # ---------------------------------------------------------------------------------------------
 # Coefficient series
 # ---------------------------------------------------------------------------------------------
@@ -644,17 +646,6 @@ def exp_se3_into(xi, out):
 
 
 @numba.njit(cache=True, inline="always")
-def _ad_into(x, y, out):
-    """out = ad(x) @ y for twists (6,) (as ``softloco.spatial.action.ad_twist_into``)."""
-    out[0] = x[4] * y[2] - x[5] * y[1] + x[1] * y[5] - x[2] * y[4]
-    out[1] = x[5] * y[0] - x[3] * y[2] + x[2] * y[3] - x[0] * y[5]
-    out[2] = x[3] * y[1] - x[4] * y[0] + x[0] * y[4] - x[1] * y[3]
-    out[3] = x[4] * y[5] - x[5] * y[4]
-    out[4] = x[5] * y[3] - x[3] * y[5]
-    out[5] = x[3] * y[4] - x[4] * y[3]
-
-
-@numba.njit(cache=True, inline="always")
 def tangent_se3_into(xi, x, out, work):
     """out (6,) = tangent_se3(xi) @ x by four actions of ad(xi) on vectors (Horner:
     ``x + A(a1 x + A(a2 x + A(a3 x + A a4 x)))``, A = ad(xi)), no 6x6 matrix. ``work`` is a
@@ -664,10 +655,10 @@ def tangent_se3_into(xi, x, out, work):
     for r in range(6):
         inner[r] = a4 * x[r]
     for coefficient in (a3, a2, a1):
-        _ad_into(xi, inner, outer)
+        ad_twist_into(xi, inner, outer)
         for r in range(6):
             inner[r] = coefficient * x[r] + outer[r]
-    _ad_into(xi, inner, outer)
+    ad_twist_into(xi, inner, outer)
     for r in range(6):
         out[r] = x[r] + outer[r]
 
@@ -684,19 +675,19 @@ def tangent_se3_rate_into(xi, xi_dot, out, work):
     a1, a2, a3, a4 = _coef_tangent(y)
     b1, b2, b3, b4 = _coef_tangent_dy(y)
     u1, u2, u3, u4, w1, w2, z = work[0], work[1], work[2], work[3], work[4], work[5], work[6]
-    _ad_into(xi, xi_dot, u1)
-    _ad_into(xi, u1, u2)
-    _ad_into(xi, u2, u3)
-    _ad_into(xi, u3, u4)
-    _ad_into(xi_dot, u1, w1)
-    _ad_into(xi_dot, u2, w2)
-    _ad_into(xi_dot, u3, out)                       # w3, held in out
+    ad_twist_into(xi, xi_dot, u1)
+    ad_twist_into(xi, u1, u2)
+    ad_twist_into(xi, u2, u3)
+    ad_twist_into(xi, u3, u4)
+    ad_twist_into(xi_dot, u1, w1)
+    ad_twist_into(xi_dot, u2, w2)
+    ad_twist_into(xi_dot, u3, out)                       # w3, held in out
     for r in range(6):
         u4[r] = y_dot * (b1 * u1[r] + b2 * u2[r] + b3 * u3[r] + b4 * u4[r]) \
             + a2 * w1[r] + a3 * w2[r] + a4 * out[r]
-    _ad_into(xi, w1, z)                             # A (a3 w1 + a4 w2 + A a4 w1)
+    ad_twist_into(xi, w1, z)                             # A (a3 w1 + a4 w2 + A a4 w1)
     for r in range(6):
         z[r] = a3 * w1[r] + a4 * w2[r] + a4 * z[r]
-    _ad_into(xi, z, out)
+    ad_twist_into(xi, z, out)
     for r in range(6):
         out[r] += u4[r]
