@@ -2,10 +2,14 @@
 
 1. Dead fish in the vortex street, one vortex period (0.437 s simulated) at the paper's
    resolution (50 segments, 6 Gauss points, 64 vortices). The paper: about 60 s per period in C
-   (predictor-corrector of order 5, step 1e-6 s). Target: under 1 s on one core. Also printed:
-   how far from real time the run is (wall time / simulated time).
+   (predictor-corrector of order 5, step 1e-6 s). Targets: faster than real time (under
+   0.437 s of wall time), under 60 us per evaluation.
 2. Hovering MAV, 10 flapping cycles (0.4 s simulated), floating-frame wings. The paper: under 1 s
-   per cycle with MATLAB's ode45. Target: under 1 s in all.
+   per cycle with MATLAB's ode45. Target: under 0.4 s in all.
+
+For each, the split of one right-hand-side evaluation between its compiled stages, timed one
+by one at a state of the run: tree kinematics, point kinematics, the ambient flow, the loads'
+per-point densities, their projection onto the bodies and modes, and the dynamics kernel.
 
 Accuracy of each timed run: the maximum deviation of the positions it reports (the fish's
 centre line, the MAV's centre and tip twist) from a tight-tolerance run of the same case
@@ -21,9 +25,20 @@ Usage::
 import argparse
 import math
 import time
+import timeit
 
 import numpy as np
 
+import softloco
+from softloco.dynamics.kernels import mixed_dynamics_kernel, tree_kinematics
+from softloco.dynamics.points import new_point_motion, point_kinematics, project_point_loads
+from softloco.loads.flows import flow_into
+from softloco.loads.points import (
+    FLOW_GIVEN,
+    compile_point_loads,
+    new_point_scratch,
+    point_load_densities,
+)
 from softloco.scenarios import dead_fish_kvs, mav_hovering
 
 FISH_PAPER_SECONDS_PER_PERIOD = 60.0
@@ -39,6 +54,48 @@ def _timed(function, **options):
 def _deviation(a, b):
     """max |a - b| / range(b)."""
     return float(np.abs(a - b).max() / max(np.ptp(b), 1e-300))
+
+
+def _best(function, number=200, repeat=7):
+    """Best time (s) of one call over ``repeat`` rounds of ``number`` calls."""
+    function()
+    return min(timeit.repeat(function, number=number, repeat=repeat)) / number
+
+
+def evaluation_split(model, loads, state, t):
+    """Microseconds of each compiled stage of one evaluation at ``state``, time ``t``."""
+    table, _, _ = compile_point_loads(model, loads)
+    points = model.point_table
+    motion, scratch = new_point_motion(points), new_point_scratch(points.body.shape[0])
+    kinematics = softloco.forward_kinematics(model, state)
+    poses, twists = kinematics.body_pose, kinematics.body_twist
+    NE = points.shapes.shape[3]
+    wrench, added = np.zeros((model.nb, 6)), np.zeros((model.nb, 6, 6))
+    force, modal = np.zeros(model.nv), np.zeros((model.nb, NE, 6 + NE))
+    gravity = np.asarray(model.gravity, dtype=float)
+    positions = np.ascontiguousarray(poses[points.body, :3, 3])
+    given = table._replace(flow=np.full_like(table.flow, FLOW_GIVEN))   # the flow left out
+    stages = {
+        "tree kinematics": lambda: tree_kinematics(*model.kinematics_arrays, state.base_pose,
+                                                   state.base_twist, state.q, state.dq),
+        "point kinematics": lambda: point_kinematics(points, model.modal_index, poses, twists,
+                                                     state.q, state.dq, motion),
+        "ambient flow": lambda: [flow_into(table.flows, f, positions, t, scratch.velocity,
+                                           scratch.gradient, scratch.rate)
+                                 for f in range(table.flows.kind.shape[0])],
+        "load densities": lambda: point_load_densities(given, motion, t, gravity, scratch),
+        "projection": lambda: project_point_loads(points, model.modal_index, motion,
+                                                  scratch.density, scratch.added, True, wrench,
+                                                  added, force, modal),
+        "dynamics kernel": lambda: mixed_dynamics_kernel(
+            *model.kernel_arrays, state.base_pose, state.base_twist, state.q, state.dq,
+            np.zeros(model.nv, dtype=np.bool_), np.zeros(model.nv), force, False, np.zeros(6),
+            wrench, added, modal),
+    }
+    times = {name: 1e6 * _best(stage) for name, stage in stages.items()}
+    print("  split of one evaluation (us): " + ", ".join(
+        f"{name} {value:.1f}" for name, value in times.items())
+        + f"; sum {sum(times.values()):.1f}", flush=True)
 
 
 def bench_fish(fraction, rtol):
@@ -58,6 +115,12 @@ def bench_fish(fraction, rtol):
     print(f"  per vortex period: {per_period:.2f} s; paper (C): {FISH_PAPER_SECONDS_PER_PERIOD:.0f} s "
           f"-> {FISH_PAPER_SECONDS_PER_PERIOD / per_period:.0f}x faster; target < 1 s: "
           f"{'met' if per_period < 1.0 else 'NOT met'}", flush=True)
+    print(f"  targets: faster than real time {'met' if wall < duration else 'NOT met'}; under "
+          f"60 us per evaluation "
+          f"{'met' if wall / max(s.rhs_evaluations, 1) < 60e-6 else 'NOT met'}")
+    evaluation_split(run.model, dead_fish_kvs.loads(p, p.street(True)),
+                     run.trajectory.state(run.trajectory.time.size // 2),
+                     float(run.trajectory.time[run.trajectory.time.size // 2]))
     reference = dead_fish_kvs.run(rtol=1e-2 * rtol, atol=1e-5 * rtol, **options)
     error = _deviation(run.centre_line, reference.centre_line)
     print(f"  centre-line deviation from an rtol {1e-2 * rtol:g} run: {error:.2e} of its range",
@@ -77,7 +140,11 @@ def bench_mav(cycles, rtol):
           f"wings, DOPRI5 rtol {rtol:g}:")
     print(f"  wall {wall:.2f} s ({s.steps} steps, {s.rhs_evaluations} evaluations); per cycle "
           f"{wall / cycles:.3f} s; paper (MATLAB): < {MAV_PAPER_SECONDS_PER_CYCLE:g} s per cycle; "
-          f"target < 1 s for 10 cycles: {'met' if wall * 10 / cycles < 1.0 else 'NOT met'}")
+          f"target < 0.4 s for 10 cycles: {'met' if wall * 10 / cycles < 0.4 else 'NOT met'} "
+          f"({1e6 * wall / max(s.rhs_evaluations, 1):.0f} us per evaluation)")
+    middle = run.trajectory.time.size // 2
+    evaluation_split(run.model, mav_hovering.aerodynamic_loads(p), run.trajectory.state(middle),
+                     float(run.trajectory.time[middle]))
     print(f"  position and twist deviation from an rtol 1e-10 run: {error:.2e} of their range")
 
 

@@ -26,11 +26,14 @@ from softloco.integrate import DivergenceError, Trajectory, laws, simulate
 from softloco.io.results import load_result
 from softloco.io.urdf import load_urdf, loads_urdf
 from softloco.model import (
+    ElongatedBody,
     ExponentialJoint,
     FixedJoint,
     Joint,
+    LiftingSurface,
     Model,
     ModelBuilder,
+    PointCloud,
     PrismaticJoint,
     RevoluteJoint,
     RigidInertia,
@@ -48,3 +51,4 @@ __all__ = [
     "mixed_dynamics", "potential_energy", "spatial_momentum", "translation",
 ]
 __all__ += ["DivergenceError", "OutputError", "Trajectory", "laws", "load_result", "simulate"]
+__all__ += ["ElongatedBody", "LiftingSurface", "PointCloud"]

@@ -57,6 +57,26 @@ class SingularInertiaError(DynamicsError):
             "the bodies it moves have no inertia along some of its degrees of freedom")
 
 
+class FlowDomainError(SoftlocoError):
+    """A compiled ambient flow was asked for a point or a time outside its domain.
+
+    Raised by :func:`softloco.loads.flows.flow_into` with ``flow``, the row of the flow table it
+    was asked to evaluate (also when the domain that excludes the request is that of a gridded
+    fill flow of the row); ``point``, the index of the point outside the grid's box, or -1 when
+    it is the time ``t`` (s) that is outside the grid's times; and ``time`` t. Callers that know
+    the flows name them in their own message.
+    """
+
+    def __init__(self, flow, point, time, message=None):
+        if point < 0:
+            default = f"flow {flow}: t = {time:g} s is outside the grid's times"
+        else:
+            default = (f"flow {flow}: point {point} is outside the grid's box (t = {time:g} s) and "
+                       "no fill flow covers it")
+        super().__init__(message or default)
+        self.flow, self.point, self.time = flow, point, time
+
+
 class OutputError(SoftlocoError):
     """A result file cannot be written (or the ``output`` path is unfit for one).
 

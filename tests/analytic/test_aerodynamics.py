@@ -34,10 +34,8 @@ from scipy.spatial.transform import Rotation
 
 import softloco
 from softloco.bodies import Beam, CantileverModes, CircularSection, FloatingFrame, GeometricallyExact
-from softloco.bodies.ffa import compile_modal_body
-from softloco.dynamics.modal import section_motion
 from softloco.errors import ModelError
-from softloco.loads.aerodynamics import QuasiSteadyAerodynamics, _section_frame, force_coefficients
+from softloco.loads.aerodynamics import QuasiSteadyAerodynamics, force_coefficients
 
 RHO = 1.2
 SPAN = 0.07
@@ -103,7 +101,9 @@ def motion(model, base_pose=None, base_twist=None, q=None, dq=None):
 
 
 def evaluate(load, model, poses, twists, q, dq):
-    return load.wrenches(0.0, model, poses, twists, q, dq)
+    """External wrench, added inertia and generalized force of the loads interface (the added
+    modal inertia is checked where it matters)."""
+    return load.wrenches(0.0, model, poses, twists, q, dq)[:3]
 
 
 def world_wrench(out, poses, point):
@@ -253,7 +253,8 @@ def test_translating_wing_forces_directions_and_moment(coefficients, degrees, se
     leading_edges = elements["pose"][:, :3, 3]
     assert np.abs(leading_edges - (ROOT + np.outer(elements["X"], y))).max() < 1e-15
     report = load.report(0.0, model, poses, twists, q, dq)
-    assert np.abs(report["wing.wrench"] - got).max() == 0.0
+    # the same terms as the body wrenches, summed per point instead of per body
+    assert np.abs(report["wing.wrench"] - got).max() < 1e-15 * np.abs(got).max()
     assert report["wing.lift"] == pytest.approx(got[2], rel=1e-15)
     assert report["wing.drag"] == pytest.approx(-got[0], rel=1e-15)
     assert report["wing.blade_lift"] == pytest.approx(0.5 * RHO * U**2 * CL * INT_C, rel=1e-14)
@@ -420,24 +421,6 @@ def test_wind_is_relative_motion():
 # --------------------------------------------------------------------------------------------
 # 3. Floating frame against geometrically exact, and the modal projection
 # --------------------------------------------------------------------------------------------
-
-
-def test_section_frame_equals_section_motion():
-    """The loads' copy of the section kinematics (without dJ/dt) is the dynamics' own, for a
-    basis with every kind of mode, at large deformations."""
-    beam = Beam(SPAN, CircularSection(2.0e-3), 1400.0, young_modulus=9.0e7, shear_modulus=3.0e7,
-                strains="reissner")
-    body = compile_modal_body(beam, FloatingFrame(CantileverModes(SPAN, torsion=2, axial=1,
-                                                                  bending_n=2, bending_a=1)))
-    rng = np.random.default_rng(5)
-    ne = body.count
-    for p in range(body.load_scalars.shape[0]):
-        r, dr = rng.normal(0.0, 0.5, ne), rng.normal(0.0, 10.0, ne)
-        X, Phi_d, Phi_r = body.load_scalars[p, 0], body.load_shapes[p, 0], body.load_shapes[p, 1]
-        h_ref, J_ref, _ = section_motion(X, Phi_d, Phi_r, ne, r, dr)
-        h, J = np.eye(4), np.empty((6, ne))
-        _section_frame(X, Phi_d, Phi_r, ne, r, h, J)
-        assert np.abs(h - h_ref).max() < 1e-15 and np.abs(J - J_ref).max() < 1e-14
 
 
 def test_floating_frame_and_geometrically_exact_wings_agree_at_rest_shape():
@@ -655,7 +638,7 @@ def test_flapping_with_trailing_twist_lifts_with_zero_mean_drag():
     (dict(chord_direction=(0.0, 1.0)), "chord_direction"),
     (dict(air_density=0.0), "air_density"), (dict(air_density=np.nan), "air_density"),
     (dict(coefficients="wagner"), "coefficients"), (dict(rotational="yes"), "rotational"),
-    (dict(added_mass=1), "added_mass"), (dict(points=0), "points"), (dict(points=2.5), "points"),
+    (dict(added_mass=1), "added_mass"),
     (dict(wind=(1.0, 2.0)), "wind"), (dict(wind=(np.inf, 0.0, 0.0)), "wind"),
     (dict(pitch_axis=None), "pitch_axis"), (dict(wing=3), "wing"), (dict(wing=()), "wing"),
     (dict(wing=("a", "a")), "wing"), (dict(forward=(0.0, 0.0, 1.0)), "forward"),
@@ -668,9 +651,8 @@ def test_bad_arguments_name_the_field(kwargs, field):
 
 
 def test_bad_bindings_name_the_field():
-    """Errors found when the load meets the model: an unknown wing, a rigid body, a chord
-    function negative at the load points, added mass on a floating-frame wing, a point count
-    a floating-frame wing does not have."""
+    """Errors found when the load meets the model: an unknown wing, a rigid body without
+    material points, a chord function negative at the load points or of the wrong shape."""
     ffa = clamped(pose(), FloatingFrame(CantileverModes(SPAN, torsion=1)))
     gea = clamped(pose(), GeometricallyExact(segments=2))
     cases = [
@@ -678,15 +660,14 @@ def test_bad_bindings_name_the_field():
         (QuasiSteadyAerodynamics("clamp", CHORD), ffa, "wing"),
         (QuasiSteadyAerodynamics("wing", lambda X: CHORD - X), gea, "chord"),
         (QuasiSteadyAerodynamics("wing", lambda X: np.ones(7)), gea, "chord"),
-        (QuasiSteadyAerodynamics("wing", CHORD, added_mass=True), ffa, "added_mass"),
-        (QuasiSteadyAerodynamics("wing", CHORD, points=6), ffa, "points"),
     ]
     for load, model, field in cases:
         poses, twists, q, dq = motion(model)
         with pytest.raises(ModelError, match=rf"^{field}"):
             load.wrenches(0.0, model, poses, twists, q, dq)
-    # accepted: added mass on the geometrically exact wing, a chord vanishing at the tip
-    for load in (QuasiSteadyAerodynamics("wing", CHORD, added_mass=True),
-                 QuasiSteadyAerodynamics("wing", lambda X: CHORD * (1.0 - X / SPAN))):
-        out, added, _ = load.wrenches(0.0, gea, *motion(gea))
+    # accepted: added mass on either wing, a chord vanishing at the tip
+    for load, model in ((QuasiSteadyAerodynamics("wing", CHORD, added_mass=True), gea),
+                        (QuasiSteadyAerodynamics("wing", CHORD, added_mass=True), ffa),
+                        (QuasiSteadyAerodynamics("wing", lambda X: CHORD * (1.0 - X / SPAN)), gea)):
+        out, added, _, _ = load.wrenches(0.0, model, *motion(model))
         assert np.all(out == 0.0)

@@ -76,7 +76,7 @@ def rotation_z(angle):
 def evaluate(load, model, st, t=0.0):
     """(wrench (nb, 6), added (nb, 6, 6), report) of ``load`` in state ``st``."""
     k = softloco.forward_kinematics(model, st)
-    wrench, added = load.wrenches(t, model, k.body_pose, k.body_twist, st.q, st.dq)
+    wrench, added, _, _ = load.wrenches(t, model, k.body_pose, k.body_twist, st.q, st.dq)
     return wrench, added, load.report(t, model, k.body_pose, k.body_twist, st.q, st.dq)
 
 
@@ -275,7 +275,7 @@ def test_added_mass_slows_lateral_acceleration():
         density = np.zeros(6)
         density[axis] = f
         loads = [DistributedLoad("fish", density), hydro]
-        wrench, inertia, _ = sum_loads(loads, 0.0, model, k.body_pose, k.body_twist, st.q, st.dq)
+        wrench, inertia, _, _ = sum_loads(loads, 0.0, model, k.body_pose, k.body_twist, st.q, st.dq)
         r = softloco.forward_dynamics(model, st, external_wrench=wrench, added_inertia=inertia)
         expected = np.zeros(6)
         expected[axis] = f / (M_B + added)
@@ -287,7 +287,7 @@ def test_added_mass_slows_lateral_acceleration():
     # a body coasting along its axis feels nothing and keeps its velocity
     st = state(model, twist=[0.8, 0, 0, 0, 0, 0])
     k = softloco.forward_kinematics(model, st)
-    wrench, inertia = hydro.wrenches(0.0, model, k.body_pose, k.body_twist, st.q, st.dq)
+    wrench, inertia, _, _ = hydro.wrenches(0.0, model, k.body_pose, k.body_twist, st.q, st.dq)
     assert np.abs(wrench).max() == 0.0
     r = softloco.forward_dynamics(model, st, external_wrench=wrench, added_inertia=inertia)
     assert np.abs(r.base_acceleration).max() < 1e-12
@@ -305,7 +305,7 @@ def test_archimedes(buoyancy):
     load = ElongatedBodyHydrodynamics("fish", buoyancy=buoyancy)
     st = state(model)
     k = softloco.forward_kinematics(model, st)
-    wrench, added = load.wrenches(0.0, model, k.body_pose, k.body_twist, st.q, st.dq)
+    wrench, added, _, _ = load.wrenches(0.0, model, k.body_pose, k.body_twist, st.q, st.dq)
     r = softloco.forward_dynamics(model, st, external_wrench=wrench, added_inertia=added)
     expected = 0.0 if buoyancy else -g * M_B / (M_B + M3)
     np.testing.assert_allclose(r.base_acceleration, [0, 0, expected, 0, 0, 0], atol=1e-12)
@@ -320,7 +320,7 @@ def test_added_moment_of_inertia_under_a_pure_couple():
     st = state(model)
     k = softloco.forward_kinematics(model, st)
     couple = 2e-3
-    _, added = hydro.wrenches(0.0, model, k.body_pose, k.body_twist, st.q, st.dq)
+    _, added, _, _ = hydro.wrenches(0.0, model, k.body_pose, k.body_twist, st.q, st.dq)
     wrench = np.zeros((1, 6))
     wrench[0, 5] = couple
     r = softloco.forward_dynamics(model, st, external_wrench=wrench, added_inertia=added)
@@ -371,7 +371,7 @@ def test_eq48_couple_from_the_pressure_on_a_tapered_surface():
     k = softloco.forward_kinematics(model, st)
     for couple, sign in (("derived", 1.0), ("none", 0.0)):
         load = ElongatedBodyHydrodynamics("fish", flow_couple=couple)
-        _, added = load.wrenches(0.0, model, k.body_pose, k.body_twist, st.q, st.dq)
+        _, added, _, _ = load.wrenches(0.0, model, k.body_pose, k.body_twist, st.q, st.dq)
         A_ = added[0]
         # load = -A eta_dot: couple about a = -A[5, 1] V_dot_2, strip part int m_f2 X
         np.testing.assert_allclose(A_[5, 1], np.sum(w * (m2 * X - sign * ca)), rtol=1e-7)
@@ -409,11 +409,11 @@ def test_galilean_invariance_in_a_uniform_stream():
     k = softloco.forward_kinematics(model, st)
     flow_load = ElongatedBodyHydrodynamics("fish", flow=UniformFlow(u))
     rest_load = ElongatedBodyHydrodynamics("fish")
-    wrench_flow, added = flow_load.wrenches(0.0, model, k.body_pose, k.body_twist, st.q, st.dq)
+    wrench_flow, added, _, _ = flow_load.wrenches(0.0, model, k.body_pose, k.body_twist, st.q, st.dq)
     R = k.body_pose[:, :3, :3]
     local_u = np.einsum("kba,b->ka", R, u)
     relative = k.body_twist - np.concatenate((local_u, np.zeros_like(local_u)), axis=1)
-    wrench_rest, _ = rest_load.wrenches(0.0, model, k.body_pose, relative, st.q, st.dq)
+    wrench_rest, _, _, _ = rest_load.wrenches(0.0, model, k.body_pose, relative, st.q, st.dq)
     shift = np.concatenate((np.cross(k.body_twist[:, 3:], local_u), np.zeros_like(local_u)),
                            axis=1)
     expected = wrench_rest - np.einsum("kab,kb->ka", added, shift)

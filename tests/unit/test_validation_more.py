@@ -68,10 +68,10 @@ def test_a_load_cannot_write_into_its_inputs(model):
     assert info.value.trajectory.status == "diverged"
 
 
-@pytest.mark.parametrize("value", [None, 3.0, (None,), (None, None, None, None)])
+@pytest.mark.parametrize("value", [None, 3.0, (None,), (None, None, None, None, None)])
 def test_a_load_returning_garbage_is_named(model, value):
     expect(softloco.StateError, lambda: run(model, loads=[Returns(value)]),
-           "wrenches() of load Returns", "tuple of 2 or 3")
+           "wrenches() of load Returns", "tuple of 2 to 4")
 
 
 @pytest.mark.parametrize("field, value", [("fixed_base", "no"), ("fixed_base", 0),

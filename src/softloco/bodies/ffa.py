@@ -16,7 +16,9 @@ import numpy as np
 from softloco.bodies.gea import gauss_legendre, segment_inertia
 from softloco.bodies.modes import ModalBasis
 from softloco.errors import ModelError, field_error
+from softloco.model.builder import translation
 from softloco.model.joints import FixedJoint
+from softloco.model.points import PointSet
 
 _E1_HAT = np.array([[0.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]])
 
@@ -48,6 +50,13 @@ class FloatingFrame:
         modal = compile_modal_body(beam, self)
         builder.add_body(name, parent, FixedJoint(), modal.rigid_inertia, placement=placement,
                          joint_name=f"{name}.root", modal=modal)
+        X, weight = modal.load_scalars[:, 0], modal.load_scalars[:, 1]
+        rest = np.tile(np.eye(4), (X.size, 1, 1))
+        rest[:, 0, 3] = X
+        builder.add_point_set(PointSet.line(
+            name, "modal", name, rest, X, weight, translation((beam.length, 0.0, 0.0)),
+            beam.length, shapes=modal.load_shapes, end_shapes=modal.tip_shapes,
+            section=beam.section))
 
 
 def section_inertia_density(beam, X):

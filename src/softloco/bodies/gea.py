@@ -30,6 +30,7 @@ from softloco.errors import ModelError, field_error
 from softloco.model.builder import translation
 from softloco.model.inertia import RigidInertia
 from softloco.model.joints import JOINT_FIXED, ExponentialJoint
+from softloco.model.points import PointSet, gauss_legendre
 from softloco.validation import as_rigid_transform
 
 
@@ -72,14 +73,16 @@ class GeometricallyExact:
                 abscissae.append(k * h)
                 lengths.append(k * h + 0.5 * h - low)
             segments.append(segment)
-        return BeamLayout(name, beam, self, tuple(segments), tuple(joints), tuple(abscissae),
-                          tuple(lengths), h)
-
-
-def gauss_legendre(a, b, n):
-    """Abscissae and weights (n,) of the n-point Gauss-Legendre rule on [a, b]."""
-    x, w = np.polynomial.legendre.leggauss(n)
-    return 0.5 * (b - a) * x + 0.5 * (a + b), 0.5 * (b - a) * w
+        layout = BeamLayout(name, beam, self, tuple(segments), tuple(joints), tuple(abscissae),
+                            tuple(lengths), h)
+        segment, X, weight = layout.material_points()
+        offsets = X - segment * h
+        placement = np.tile(np.eye(4), (X.size, 1, 1))
+        placement[:, 0, 3] = offsets
+        builder.add_point_set(PointSet.line(
+            name, "beam", [segments[k] for k in segment], placement, X, weight, step,
+            beam.length, end_body=segments[-1], section=beam.section))
+        return layout
 
 
 def segment_inertia(beam, start, h, points):
@@ -186,11 +189,3 @@ class BeamLayout:
             abscissae.append(X)
             weights.append(w)
         return np.concatenate(segments), np.concatenate(abscissae), np.concatenate(weights)
-
-    def material_point_bodies(self, model, gauss_points=None):
-        """The Gauss points of :meth:`material_points` on the segment bodies of ``model``:
-        body index (n,), offset ``X - X_k`` (n,) m along the segment's x axis (a point's frame is
-        its segment's frame translated by it), abscissa X (n,) m and weight (n,) m."""
-        segment, X, weight = self.material_points(gauss_points)
-        bodies = np.array([model.body_index(name) for name in self.segment_bodies], dtype=np.int64)
-        return bodies[segment], X - segment * self.h, X, weight

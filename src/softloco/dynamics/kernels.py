@@ -357,12 +357,13 @@ def _joint_space_inertia(S, U, s, d, D):
 
 
 @numba.njit(cache=True)
-def _modal_body_terms(modal, gravity, poses, V, q, dq, modal_force, IA, pA):
+def _modal_body_terms(modal, gravity, poses, V, q, dq, modal_force, added_modal, IA, pA):
     """World-frame generalized terms of every modal body (eq. 17): overwrites IA[j] and pA[j]
     with ``Ad^-T M Ad^-1`` and ``-Ad^-T F``; returns Mc (nb, NE, 6) = Mc Ad^-1, m (nb, NE, NE)
     and e (nb, NE) = -(Q + modal force), the modal rows of the body's articulated quantities.
     ``modal_force`` (nv,) holds, at the modal coordinates, generalized forces applied to the
-    modes (the ``tau_imposed`` entries there)."""
+    modes (the ``tau_imposed`` entries there); ``added_modal`` (nb, NE, 6 + NE) or (0, 0, 0),
+    added inertia on the modes ``[Mc_a, m_a]`` (floating frame), adds to Mc and m."""
     (modal_index, _, _, modal_point_scalars, modal_point_inertia, modal_point_shapes,
      modal_stiffness, modal_damping) = modal
     nb = modal_index.shape[0]
@@ -382,6 +383,9 @@ def _modal_body_terms(modal, gravity, poses, V, q, dq, modal_force, IA, pA):
             modal_point_shapes[first:first + count], ne, modal_stiffness[j], modal_damping[j],
             q[start:start + ne], dq[start:start + ne], eta, R.T @ gravity,
         )
+        if added_modal.shape[0] > 0:
+            Mc += added_modal[j, :ne, :6]
+            m += added_modal[j, :ne, 6:6 + ne]
         inertia_in_frame_into(poses[j], M, IA[j])
         Ad_inv_transpose_wrench_into(poses[j], -F, pA[j])
         Mc_w[j, :ne] = Mc @ Ad_inv(poses[j])
@@ -396,6 +400,7 @@ def mixed_dynamics_kernel(
     modal, joint_stiffness, joint_damping, body_mass, body_com, body_rotational_inertia, gravity,
     base_pose, base_twist, q, dq, imposed, ddq_imposed, tau_imposed,
     base_imposed, base_acceleration_imposed, external_wrench, added_inertia,
+    added_modal_inertia,
 ):
     """Mixed forward/inverse dynamics of a free-floating tree of rigid and modal bodies
     (Appendix 3).
@@ -426,6 +431,9 @@ def mixed_dynamics_kernel(
                                an empty (0, 6) array for none.
     added_inertia : (nb, 6, 6) acceleration-dependent load ``-A_j eta_dot_j``, body frame; an
                                empty (0, 6, 6) array for none.
+    added_modal_inertia : (nb, NE, 6 + NE)  on modal bodies, the rest of the added inertia:
+                               the load on the modes is ``-[Mc_a, m_a] [eta_dot_j; r_ddot]``
+                               (and ``-Mc_a^T r_ddot`` joins the body's); (0, 0, 0) for none.
 
     Returns
     -------
@@ -463,7 +471,8 @@ def mixed_dynamics_kernel(
             pA[j, r] = -pA[j, r] - (IA[j, r, 0] * gravity[0] + IA[j, r, 1] * gravity[1]
                                     + IA[j, r, 2] * gravity[2])
     if modal is not None:
-        Mc, m_A, e_A = _modal_body_terms(modal, gravity, frames, V, q, dq, tau_imposed, IA, pA)
+        Mc, m_A, e_A = _modal_body_terms(modal, gravity, frames, V, q, dq, tau_imposed,
+                                         added_modal_inertia, IA, pA)
     for j in range(nb):
         if external_wrench.shape[0] > 0:
             Ad_inv_transpose_wrench_into(frames[j], external_wrench[j], wrench)
@@ -684,6 +693,7 @@ def acceleration_kernel(
     modal, joint_stiffness, joint_damping, body_mass, body_com, body_rotational_inertia, gravity,
     base_pose, base_twist, q, dq, imposed, ddq_imposed, tau_imposed,
     base_imposed, base_acceleration_imposed, external_wrench, added_inertia,
+    added_modal_inertia,
 ):
     """The accelerations of :func:`mixed_dynamics_kernel` only, as one (6 + nv,) array
     ``[d eta_0/dt; ddq]``: the right-hand side an integrator needs, without boxing the other
@@ -693,6 +703,7 @@ def acceleration_kernel(
         modal, joint_stiffness, joint_damping, body_mass, body_com, body_rotational_inertia,
         gravity, base_pose, base_twist, q, dq, imposed, ddq_imposed, tau_imposed,
         base_imposed, base_acceleration_imposed, external_wrench, added_inertia,
+        added_modal_inertia,
     )
     out = np.empty(6 + ddq.shape[0])
     out[:6] = base_acceleration

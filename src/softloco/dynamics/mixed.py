@@ -48,8 +48,18 @@ def _vector_or_zero(value, n, field):
 #: the empty arrays the kernels read as "no external wrench" and "no added inertia"
 NO_WRENCH = np.zeros((0, 6))
 NO_INERTIA = np.zeros((0, 6, 6))
-NO_WRENCH.setflags(write=False)
-NO_INERTIA.setflags(write=False)
+NO_MODAL_INERTIA = np.zeros((0, 0, 0))
+for _empty in (NO_WRENCH, NO_INERTIA, NO_MODAL_INERTIA):
+    _empty.setflags(write=False)
+
+
+def modal_inertia_or_none(model, added_modal_inertia):
+    """``added_modal_inertia`` checked to be (nb, NE, 6 + NE), or the empty array for None."""
+    if added_modal_inertia is None:
+        return NO_MODAL_INERTIA
+    NE = model.modal_point_shapes.shape[3]
+    return as_float_array(added_modal_inertia, (model.nb, NE, 6 + NE), "added_modal_inertia",
+                          copy=False)
 
 
 def _imposed_mask(model, imposed):
@@ -74,7 +84,8 @@ def _imposed_mask(model, imposed):
 
 
 def mixed_dynamics(model, state, imposed=None, joint_acceleration=None, joint_torque=None,
-                   external_wrench=None, added_inertia=None, base_acceleration=None):
+                   external_wrench=None, added_inertia=None, base_acceleration=None,
+                   added_modal_inertia=None):
     """Solve the mixed dynamics: imposed joints get torques, free joints get accelerations.
 
     Parameters
@@ -100,6 +111,11 @@ def mixed_dynamics(model, state, imposed=None, joint_acceleration=None, joint_to
         Impose the reference body's acceleration ``d eta_0/dt`` (body frame) instead of
         computing it: the base becomes a moving clamp, and ``body_wrench[0]`` is the wrench that
         drives it. Free-floating (computed) by default.
+    added_modal_inertia : (nb, NE, 6 + NE) array, optional
+        The rest of an added inertia on floating-frame bodies (NE the model's largest mode
+        count): row k of body j is ``[Mc_a[k] (6,), m_a[k] (NE,)]``, and the loads are
+        ``-Mc_a eta_dot_j - m_a r_ddot`` on the modes and ``-Mc_a^T r_ddot`` on the body
+        (what :func:`softloco.dynamics.points.project_point_loads` returns).
 
     Returns
     -------
@@ -121,21 +137,23 @@ def mixed_dynamics(model, state, imposed=None, joint_acceleration=None, joint_to
         return DynamicsResult(*mixed_dynamics_kernel(
             *model.kernel_arrays, state.base_pose, state.base_twist, state.q, state.dq, mask,
             ddq, tau, base_imposed, base_ddq, wrench, added,
+            modal_inertia_or_none(model, added_modal_inertia),
         ))
     except SingularInertiaError as error:
         raise error.for_model(model) from None
 
 
 def forward_dynamics(model, state, joint_torque=None, external_wrench=None, added_inertia=None,
-                     base_acceleration=None):
+                     base_acceleration=None, added_modal_inertia=None):
     """Forward dynamics: every joint torque imposed; see :func:`mixed_dynamics` for arguments."""
     return mixed_dynamics(model, state, imposed=None, joint_torque=joint_torque,
                           external_wrench=external_wrench, added_inertia=added_inertia,
-                          base_acceleration=base_acceleration)
+                          base_acceleration=base_acceleration,
+                          added_modal_inertia=added_modal_inertia)
 
 
 def inverse_dynamics(model, state, joint_acceleration=None, external_wrench=None,
-                     added_inertia=None, base_acceleration=None):
+                     added_inertia=None, base_acceleration=None, added_modal_inertia=None):
     """Inverse dynamics: every joint acceleration imposed (modal coordinates stay free).
 
     For a free-floating system the base acceleration is still an output: the motion the
@@ -146,4 +164,5 @@ def inverse_dynamics(model, state, joint_acceleration=None, external_wrench=None
     return mixed_dynamics(model, state, imposed=model.joint_coordinates,
                           joint_acceleration=joint_acceleration,
                           external_wrench=external_wrench, added_inertia=added_inertia,
-                          base_acceleration=base_acceleration)
+                          base_acceleration=base_acceleration,
+                          added_modal_inertia=added_modal_inertia)

@@ -19,35 +19,81 @@ import numba
 import numpy as np
 
 from softloco.spatial.action import (
+    Ad_inv_transpose_wrench_into,
     Ad_inv_twist_into,
     ad_twist_into,
     coad_wrench_into,
     inertia_in_frame_into,
 )
-from softloco.spatial.lie import Ad_inv, exp_so3, tangent_so3, tangent_so3_rate
+from softloco.spatial.lie import so3_exp_tangent_into, tangent_so3_rate_into
 
 
 @numba.njit(cache=True)
 def section_motion(X, Phi_d, Phi_r, ne, r, dr):
     """Pose h (4, 4) of the section at X in the floating frame, its Jacobian J (6, ne) and
     ``dJ/dt dr`` (6,), for translational and rotational shapes Phi_d, Phi_r (3, >= ne)."""
-    theta = Phi_r[:, :ne] @ r
-    theta_dot = Phi_r[:, :ne] @ dr
-    R = exp_so3(theta)
-    h = np.eye(4)
-    h[:3, :3] = R
-    h[:3, 3] = Phi_d[:, :ne] @ r
-    h[0, 3] += X
-    T = tangent_so3(theta)
+    h = np.empty((4, 4))
     J = np.empty((6, ne))
-    J[:3] = R.T @ Phi_d[:, :ne]
-    J[3:] = T @ Phi_r[:, :ne]
-    omega = T @ theta_dot
-    velocity = R.T @ (Phi_d[:, :ne] @ dr)
     J_dot_dr = np.empty(6)
-    J_dot_dr[:3] = -np.cross(omega, velocity)                # d(R^T)/dt Phi_d dr
-    J_dot_dr[3:] = tangent_so3_rate(theta, theta_dot)        # dT/dt Phi_r dr
+    section_motion_into(X, Phi_d, Phi_r, ne, r, dr, h, J, J_dot_dr, np.empty((7, 3)))
     return h, J, J_dot_dr
+
+
+@numba.njit(cache=True, inline="always")
+def section_motion_into(X, Phi_d, Phi_r, ne, r, dr, h, J, J_dot_dr, work):
+    """:func:`section_motion` written into h (4, 4), J (6, >= ne) (first ne columns) and
+    ``J_dot_dr`` (6,), allocation-free (``work`` is (7, 3) scratch):
+    ``theta = Phi_r r``, ``R = exp(theta^)``, ``h = [[R, X e1 + Phi_d r], [0, 1]]``,
+    ``J = [R^T Phi_d; T(theta) Phi_r]`` and ``dJ/dt dr = [-omega x R^T Phi_d dr;
+    dT/dt Phi_r dr]`` with ``omega = T(theta) Phi_r dr``."""
+    theta, theta_dot, velocity, omega = work[0], work[1], work[2], work[3]
+    T = work[4:7]
+    for a in range(3):
+        theta[a] = theta_dot[a] = h[a, 3] = velocity[a] = 0.0
+        for k in range(ne):
+            theta[a] += Phi_r[a, k] * r[k]
+            theta_dot[a] += Phi_r[a, k] * dr[k]
+            h[a, 3] += Phi_d[a, k] * r[k]
+            velocity[a] += Phi_d[a, k] * dr[k]          # Phi_d dr, world of the frame
+    h[0, 3] += X
+    h[3, 0] = h[3, 1] = h[3, 2] = 0.0
+    h[3, 3] = 1.0
+    so3_exp_tangent_into(theta, h[:3, :3], T)          # R = exp(theta^), its right tangent
+    for a in range(3):
+        for k in range(ne):
+            Jd, Jr = 0.0, 0.0
+            for b in range(3):
+                Jd += h[b, a] * Phi_d[b, k]
+                Jr += T[a, b] * Phi_r[b, k]
+            J[a, k] = Jd
+            J[3 + a, k] = Jr
+        omega[a] = T[a, 0] * theta_dot[0] + T[a, 1] * theta_dot[1] + T[a, 2] * theta_dot[2]
+    v0 = h[0, 0] * velocity[0] + h[1, 0] * velocity[1] + h[2, 0] * velocity[2]     # R^T Phi_d dr
+    v1 = h[0, 1] * velocity[0] + h[1, 1] * velocity[1] + h[2, 1] * velocity[2]
+    v2 = h[0, 2] * velocity[0] + h[1, 2] * velocity[1] + h[2, 2] * velocity[2]
+    J_dot_dr[0] = -(omega[1] * v2 - omega[2] * v1)                # d(R^T)/dt Phi_d dr
+    J_dot_dr[1] = -(omega[2] * v0 - omega[0] * v2)
+    J_dot_dr[2] = -(omega[0] * v1 - omega[1] * v0)
+    tangent_so3_rate_into(theta, theta_dot, J_dot_dr[3:])       # dT/dt Phi_r dr
+
+
+@numba.njit(cache=True, inline="always")
+def section_twist_into(h, J, J_dot_dr, ne, eta, dr, frame_twist, elastic_twist, twist, bias):
+    """Twist (6,) of a section of a modal body, its own frame, and the velocity part ``bias``
+    (6,) of its acceleration: ``twist = Ad(h)^-1 eta + J dr`` and
+    ``bias = dJ/dt dr - ad(J dr) Ad(h)^-1 eta``, so that the section's acceleration is
+    ``Ad(h)^-1 d(eta)/dt + J d2r/dt2 + bias``; ``h``, ``J``, ``J_dot_dr`` from
+    :func:`section_motion`, ``eta`` (6,) the floating frame's twist, ``dr`` (ne,). Also writes
+    the two parts ``frame_twist = Ad(h)^-1 eta`` and ``elastic_twist = J dr`` (6,)."""
+    Ad_inv_twist_into(h, eta, frame_twist)
+    for i in range(6):
+        elastic_twist[i] = 0.0
+        for k in range(ne):
+            elastic_twist[i] += J[i, k] * dr[k]
+        twist[i] = frame_twist[i] + elastic_twist[i]
+    ad_twist_into(elastic_twist, frame_twist, bias)
+    for i in range(6):
+        bias[i] = J_dot_dr[i] - bias[i]
 
 
 @numba.njit(cache=True, inline="always")
@@ -83,7 +129,14 @@ def modal_terms(scalars, inertia, shapes, ne, stiffness, damping, r, dr, eta, gr
     Mc = np.zeros((ne, 6))
     m = np.zeros((ne, ne))
     F = np.zeros(6)
-    Q = -(stiffness[:ne, :ne] @ r + damping[:ne, :ne] @ dr)
+    Q = np.zeros(ne)
+    for a in range(ne):
+        for b in range(ne):
+            Q[a] -= stiffness[a, b] * r[b] + damping[a, b] * dr[b]
+    h = np.empty((4, 4))
+    J = np.empty((6, ne))
+    J_dot_dr = np.empty(6)
+    work = np.empty((7, 3))
     Ms_A = np.empty((6, 6))
     Ms_J = np.empty((6, ne))
     section = np.empty((6, 6))
@@ -93,28 +146,20 @@ def modal_terms(scalars, inertia, shapes, ne, stiffness, damping, r, dr, eta, gr
     c = np.empty(6)
     momentum = np.empty(6)
     rhs = np.empty(6)
+    body_load = np.empty(6)
+    gravity = np.empty(3)
     for p in range(scalars.shape[0]):
-        h, J, J_dot_dr = section_motion(scalars[p, 0], shapes[p, 0], shapes[p, 1], ne, r, dr)
-        A = Ad_inv(h)
+        section_motion_into(scalars[p, 0], shapes[p, 0], shapes[p, 1], ne, r, dr, h, J,
+                            J_dot_dr, work)
         Ms, w = inertia[p], scalars[p, 1]
-        Ad_inv_twist_into(h, eta, frame_twist)
+        section_twist_into(h, J, J_dot_dr, ne, eta, dr, frame_twist, elastic_twist, twist, c)
+        # per unit length: Ms A (row i = A^T Ms[i], Ms symmetric), Ms J, and the load
+        # coad(eta) Ms eta - Ms c + Ms [g; 0]
+        for a in range(3):
+            gravity[a] = h[0, a] * gravity_body[0] + h[1, a] * gravity_body[1] \
+                + h[2, a] * gravity_body[2]
         for i in range(6):
-            elastic_twist[i] = 0.0
-            for k in range(ne):
-                elastic_twist[i] += J[i, k] * dr[k]
-            twist[i] = frame_twist[i] + elastic_twist[i]
-        # c = -ad(J dr) A eta + dJ/dt dr: the velocity part of the section acceleration
-        ad_twist_into(elastic_twist, frame_twist, c)
-        for i in range(6):
-            c[i] = J_dot_dr[i] - c[i]
-        # per unit length: Ms A, Ms J, and the load coad(eta) Ms eta - Ms c + Ms [g; 0]
-        gravity = h[:3, :3].T @ gravity_body
-        for i in range(6):
-            for j in range(6):
-                total = 0.0
-                for k in range(6):
-                    total += Ms[i, k] * A[k, j]
-                Ms_A[i, j] = total
+            Ad_inv_transpose_wrench_into(h, Ms[i], Ms_A[i])
             for j in range(ne):
                 total = 0.0
                 for k in range(6):
@@ -138,11 +183,9 @@ def modal_terms(scalars, inertia, shapes, ne, stiffness, damping, r, dr, eta, gr
                 M[i, j] += w * section[i, j]
         _add_scaled_transpose_product(J, Ms_A, w, Mc)
         _add_scaled_transpose_product(J, Ms_J, w, m)
+        Ad_inv_transpose_wrench_into(h, rhs, body_load)     # A^T rhs
         for i in range(6):
-            total = 0.0
-            for k in range(6):
-                total += A[k, i] * rhs[k]
-            F[i] += total
+            F[i] += body_load[i]
         for i in range(ne):
             total = 0.0
             for k in range(6):
@@ -160,14 +203,12 @@ def modal_tip_motions(modal_index, modal_tip_shapes, modal_length, q, dq):
     tip_h = np.empty((nb, 4, 4))
     tip_J = np.zeros((nb, 6, NE))
     tip_J_dot_dr = np.empty((nb, 6))
+    work = np.empty((7, 3))
     for j in range(nb):
         ne, start = modal_index[j, 0], modal_index[j, 1]
         if ne == 0:
             continue
-        h, J, J_dot_dr = section_motion(modal_length[j], modal_tip_shapes[j, 0],
-                                        modal_tip_shapes[j, 1], ne, q[start:start + ne],
-                                        dq[start:start + ne])
-        tip_h[j] = h
-        tip_J[j, :, :ne] = J
-        tip_J_dot_dr[j] = J_dot_dr
+        section_motion_into(modal_length[j], modal_tip_shapes[j, 0], modal_tip_shapes[j, 1], ne,
+                            q[start:start + ne], dq[start:start + ne], tip_h[j], tip_J[j],
+                            tip_J_dot_dr[j], work)
     return tip_h, tip_J, tip_J_dot_dr

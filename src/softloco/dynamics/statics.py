@@ -12,7 +12,7 @@ import numpy as np
 import scipy.linalg
 
 from softloco.dynamics.kernels import mixed_dynamics_kernel, tree_kinematics
-from softloco.dynamics.mixed import NO_INERTIA, NO_WRENCH
+from softloco.dynamics.mixed import NO_INERTIA, NO_MODAL_INERTIA, NO_WRENCH
 from softloco.errors import SingularInertiaError, SoftlocoError, StateError, field_error
 from softloco.loads.interface import sum_loads
 from softloco.spatial.action import Ad_inv_twist_into
@@ -21,17 +21,17 @@ from softloco.validation import as_float_array, as_rigid_transform
 
 
 def _load_wrench(model, t, base_pose, q, dq, loads):
-    """Sum of the loads' external wrenches (nb, 6), added inertias and generalized forces (nv,)
-    (empty arrays and zeros without any)."""
+    """Sum of the loads' external wrenches (nb, 6), added inertias, generalized forces (nv,)
+    and added modal inertias (empty arrays and zeros without any)."""
     if not loads:
-        return NO_WRENCH, NO_INERTIA, np.zeros(model.nv)
+        return NO_WRENCH, NO_INERTIA, np.zeros(model.nv), NO_MODAL_INERTIA
     poses, V = tree_kinematics(*model.kinematics_arrays, base_pose, np.zeros(6), q, dq)[:2]
     twists = np.empty((model.nb, 6))
     for j in range(model.nb):
         Ad_inv_twist_into(poses[j], V[j], twists[j])
-    wrench, added, force = sum_loads(loads, t, model, poses, twists, q, dq)
+    wrench, added, force, modal = sum_loads(loads, t, model, poses, twists, q, dq)
     return (NO_WRENCH if wrench is None else wrench, NO_INERTIA if added is None else added,
-            force)
+            force, NO_MODAL_INERTIA if modal is None else modal)
 
 
 def holding_torque(model, q, dq=None, base_pose=None, loads=(), load_factor=1.0,
@@ -44,11 +44,11 @@ def holding_torque(model, q, dq=None, base_pose=None, loads=(), load_factor=1.0,
     dq = np.zeros(nv) if dq is None else as_float_array(dq, (nv,), "dq", copy=False)
     ddq = np.zeros(nv) if joint_acceleration is None else joint_acceleration
     base_pose = np.eye(4) if base_pose is None else base_pose
-    wrench, added, force = _load_wrench(model, 0.0, base_pose, q, dq, loads)
+    wrench, added, force, modal = _load_wrench(model, 0.0, base_pose, q, dq, loads)
     arrays = model.kernel_arrays_with_gravity(load_factor * model.gravity)
     _, _, tau, _, _, _ = mixed_dynamics_kernel(
         *arrays, base_pose, np.zeros(6), q, dq, model.joint_coordinates, ddq, load_factor * force,
-        True, np.zeros(6), load_factor * wrench, added,
+        True, np.zeros(6), load_factor * wrench, added, modal,
     )
     # the loads' generalized forces act on the coordinates too: the actuation holds the rest
     return tau - load_factor * force
@@ -207,14 +207,14 @@ def _modal_linearization(model, q, base_pose, loads, base, step):
     torques we use ``M ddq + b(q, dq) = tau``: ``M^-1`` has the columns ``ddq(tau = e_k) -
     ddq(0)``, and at an equilibrium ``K = -M d ddq/dq`` and ``C = -M d ddq/d dq``."""
     nv = model.nv
-    wrench, added, force = _load_wrench(model, 0.0, base_pose, q, np.zeros(nv), loads)
+    wrench, added, force, modal = _load_wrench(model, 0.0, base_pose, q, np.zeros(nv), loads)
     free = np.zeros(nv, dtype=np.bool_)
 
     def accelerations(q_, dq_, tau):
         try:
             _, ddq, _, _, _, _ = mixed_dynamics_kernel(
                 *model.kernel_arrays, base_pose, np.zeros(6), q_, dq_, free, np.zeros(nv),
-                tau + force, base == "fixed", np.zeros(6), wrench, added,
+                tau + force, base == "fixed", np.zeros(6), wrench, added, modal,
             )
         except SingularInertiaError as error:
             raise error.for_model(model) from None
@@ -249,7 +249,7 @@ def _mass_matrix(model, q, base_pose, base):
         _, _, tau, wrench, _, _ = mixed_dynamics_kernel(
             *model.kernel_arrays, base_pose, np.zeros(6), q, np.zeros(nv),
             np.ones(nv, dtype=np.bool_), acceleration[6:], np.zeros(nv), True, acceleration[:6],
-            NO_WRENCH, NO_INERTIA,
+            NO_WRENCH, NO_INERTIA, NO_MODAL_INERTIA,
         )
         return np.concatenate((wrench[0], tau))
 

@@ -11,7 +11,15 @@ import time
 import numpy as np
 
 from softloco.dynamics.kinematics import forward_kinematics
-from softloco.errors import OutputError, SingularInertiaError, SoftlocoError, StateError, field_error
+from softloco.dynamics.points import new_point_motion
+from softloco.errors import (
+    FlowDomainError,
+    OutputError,
+    SingularInertiaError,
+    SoftlocoError,
+    StateError,
+    field_error,
+)
 from softloco.integrate.carry import (
     C_DETAIL,
     C_NFEV,
@@ -44,6 +52,7 @@ from softloco.integrate.system import (
 from softloco.integrate.tableaus import METHOD_RADAU, METHODS, ORDERS, tableau
 from softloco.integrate.trajectory import Statistics, Trajectory
 from softloco.io.results import check_output, write_checkpoint
+from softloco.loads.points import compile_point_loads, flow_domain_error, new_point_scratch
 from softloco.model.model import Model
 from softloco.state import State, check_state_for
 from softloco.validation import as_flag, as_number, check_allocation
@@ -252,8 +261,11 @@ def model_description(model):
 class _Run:
     """The state of one call of :func:`simulate` (Python side)."""
 
-    def __init__(self, model, system, python, settings, sample_times, metadata, fingerprint):
+    def __init__(self, model, system, python, loads, point_rows, settings, sample_times,
+                 metadata, fingerprint):
         self.model, self.system, self.python, self.settings = model, system, python, settings
+        self.reporting = [load for load in loads if hasattr(load, "report")]
+        self.point_rows = point_rows         # the compiled loads' rows (to name flow errors)
         self.metadata, self.fingerprint = metadata, fingerprint
         n, ns, implicit = state_size(system), sample_times.size, settings.method == METHOD_RADAU
         self.tab = tableau(settings.method)
@@ -274,10 +286,9 @@ class _Run:
     def report_new_samples(self, stop):
         """Call the loads' ``report`` at the samples ``reported`` to ``stop`` - 1; ``reported``
         counts the samples whose reports are all in, so it stays exact if a report raises."""
-        reporting = [load for load in self.python.loads if hasattr(load, "report")]
         for i in range(self.reported, stop):
-            if reporting:
-                self._report(i, reporting)
+            if self.reporting:
+                self._report(i, self.reporting)
             self.reported = i + 1
 
     def _report(self, i, reporting):
@@ -396,10 +407,15 @@ def simulate(model, initial_state, duration, *, method="dop853", rtol=1e-6, atol
     for load in loads:
         if not callable(getattr(load, "wrenches", None)):
             raise field_error(StateError, "loads", load, "each load needs a wrenches() method")
-    python = PythonInputs(model, compiled.python_laws, compiled.python_torques, loads)
-    system = RunSystem(model.kernel_arrays, model.kinematics_arrays, compiled.table,
-                       compiled.imposed, bool(fixed_base), len(compiled.python_laws),
-                       bool(loads or compiled.python_torques), model.nq, model.nv)
+    point_loads, python_loads, point_rows = compile_point_loads(model, loads)
+    python = PythonInputs(model, compiled.python_laws, compiled.python_torques, python_loads)
+    points = model.point_table
+    system = RunSystem(model.kernel_arrays, model.kinematics_arrays, points, model.modal_index,
+                       np.asarray(model.gravity, dtype=float), point_loads,
+                       new_point_motion(points), new_point_scratch(points.body.shape[0]),
+                       compiled.table, compiled.imposed, bool(fixed_base),
+                       len(compiled.python_laws), bool(python_loads or compiled.python_torques),
+                       model.nq, model.nv)
     settings = _settings(model, system, duration, method, rtol, atol, dt, adaptive, max_step,
                          min_step, max_energy, max_strain)
     if checkpoint_every is not None and output is None:
@@ -414,7 +430,7 @@ def simulate(model, initial_state, duration, *, method="dop853", rtol=1e-6, atol
                                fixed_base, loads)
     metadata = _metadata(model, compiled, initial_state, duration, times, settings, method,
                          fixed_base, loads, fingerprint)
-    run = _Run(model, system, python, settings, times, metadata, fingerprint)
+    run = _Run(model, system, python, loads, point_rows, settings, times, metadata, fingerprint)
     if resume:
         _restore(run, output)
     else:
@@ -486,8 +502,9 @@ def _integrate(run, progress, output, checkpoint_every):
                     _save(run, output, run.trajectory("running"))
                     last_checkpoint = time.perf_counter()
                 consistent = _copied(carry)
-        except SingularInertiaError as error:     # name the joint, keep the samples
-            named = error.for_model(run.model)
+        except (SingularInertiaError, FlowDomainError) as error:   # name it, keep the samples
+            named = (error.for_model(run.model) if isinstance(error, SingularInertiaError)
+                     else flow_domain_error(error, run.point_rows))
             _keep_partial(run, consistent, output, named)
             raise named from None
         except BaseException as error:

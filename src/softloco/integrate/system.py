@@ -17,9 +17,11 @@ reset to zero after every step (Runge-Kutta-Munthe-Kaas), and ``d theta/dt = T(t
 with ``T`` the right tangent operator of SE(3). Imposed joint coordinates are overwritten by
 their laws at every evaluation, and their derivatives are the laws' derivatives.
 
-Loads (the interface of docs/integration.md) are Python objects: when there are any, or any
-``User*`` law, each evaluation calls Python once through ``numba.objmode`` (about 2 us plus the
-loads' own time). Without them, the whole evaluation is compiled.
+Loads. The point loads of :mod:`softloco.loads` (a :class:`~softloco.loads.points.LoadTable`)
+are evaluated inside the compiled evaluation: point kinematics, per-point densities, projection
+(:func:`softloco.loads.points.evaluate_point_loads`). Other loads (the interface of
+docs/integration.md) are Python objects: when there are any, or any ``User*`` law, each
+evaluation calls Python once through ``numba.objmode`` (about 2 us plus the loads' own time).
 
 Compilation. Every compiled function that calls the dynamics kernels, directly or through
 other compiled functions, links them and re-optimises them (6-12 s each on this machine). So
@@ -44,6 +46,7 @@ from softloco.integrate.laws import (
     torque_law_values,
 )
 from softloco.loads.interface import sum_loads
+from softloco.loads.points import evaluate_point_loads
 from softloco.spatial.action import Ad_inv_twist_into, compose_into
 from softloco.spatial.lie import exp_se3, tangent_se3_inv
 
@@ -56,6 +59,12 @@ class RunSystem(NamedTuple):
 
     kernel : tuple          ``model.kernel_arrays`` (what the dynamics kernel reads).
     kinematics : tuple      ``model.kinematics_arrays`` (what the kinematics kernel reads).
+    points : PointTable     ``model.point_table``.
+    modal_index : (nb, 4)   ``model.modal_index``.
+    gravity : (3,)          ``model.gravity`` (m/s^2, world).
+    point_loads : LoadTable the compiled point loads.
+    motion : PointMotion    work arrays of the point kinematics.
+    scratch : PointScratch  work arrays of the point loads.
     laws : LawTable         compiled motion and torque laws.
     imposed : (nv,) bool    coordinates whose motion is imposed.
     fixed_base : bool       True: d eta_0/dt = 0 (a clamp, or a uniformly moving base).
@@ -66,6 +75,12 @@ class RunSystem(NamedTuple):
 
     kernel: tuple
     kinematics: tuple
+    points: tuple
+    modal_index: np.ndarray
+    gravity: np.ndarray
+    point_loads: tuple
+    motion: tuple
+    scratch: tuple
     laws: tuple
     imposed: np.ndarray
     fixed_base: bool
@@ -95,12 +110,14 @@ class PythonInputs:
         return evaluate_python_laws(self.python_laws, t)
 
     def forces(self, t, poses, body_twists, base_pose, base_twist, q, dq):
-        """Summed load wrenches and added inertias, and the Python torques plus the loads'
-        generalized forces (nv,) at ``t``. The loads and laws get the arrays read-only (they
-        are the compiled evaluation's own: a write would change what it integrates)."""
+        """Summed load wrenches, added inertias, the Python torques plus the loads'
+        generalized forces (nv,) and added modal inertias at ``t``. The loads and laws get the
+        arrays read-only (they are the compiled evaluation's own: a write would change what it
+        integrates)."""
         for array in (poses, body_twists, base_pose, base_twist, q, dq):
             array.setflags(write=False)
-        wrench, added, tau = sum_loads(self.loads, t, self.model, poses, body_twists, q, dq)
+        wrench, added, tau, modal = sum_loads(self.loads, t, self.model, poses, body_twists, q,
+                                              dq)
         for dof, law in self.python_torques:
             value = law.function(t, q, dq, base_pose, base_twist)
             try:
@@ -109,7 +126,8 @@ class PythonInputs:
                 raise field_error(StateError, f"UserTorque function of coordinate {dof}", value,
                                   "must return a number (N m or N)") from None
         return (np.zeros((0, 6)) if wrench is None else wrench,
-                np.zeros((0, 6, 6)) if added is None else added, tau)
+                np.zeros((0, 6, 6)) if added is None else added, tau,
+                np.zeros((0, 0, 0)) if modal is None else modal)
 
 
 _ACTIVE = threading.local()
@@ -137,9 +155,11 @@ def _call_python_motions(t):
 
 @numba.njit(cache=True)
 def _call_python_forces(t, poses, twists, base_pose, base_twist, q, dq):
-    with numba.objmode(wrench="float64[:, :]", added="float64[:, :, :]", extra="float64[:]"):
-        wrench, added, extra = _python_forces(t, poses, twists, base_pose, base_twist, q, dq)
-    return wrench, added, extra
+    with numba.objmode(wrench="float64[:, :]", added="float64[:, :, :]", extra="float64[:]",
+                       modal="float64[:, :, :]"):
+        wrench, added, extra, modal = _python_forces(t, poses, twists, base_pose, base_twist,
+                                                     q, dq)
+    return wrench, added, extra, modal
 
 
 @numba.njit(cache=True, inline="always")
@@ -172,15 +192,40 @@ def _body_twists(poses, V):
 
 
 @numba.njit(cache=True, inline="always")
+def _add_into(total, part):
+    """total += part (same shape), or nothing when ``part`` is empty."""
+    if part.shape[0] > 0:
+        total += part
+
+
+@numba.njit(cache=True, inline="always")
 def _loads(system, t, base_pose, base_twist, q, dq, tau):
-    """External wrenches and added inertias of the Python loads; adds Python torques to tau."""
-    if not system.python_forces:
-        return np.zeros((0, 6)), np.zeros((0, 6, 6))
+    """External wrenches (nb, 6), added inertias (nb, 6, 6) and added modal inertias
+    (nb, NE, 6 + NE) of the point loads and the Python loads (empty arrays without any); adds
+    their generalized forces and the Python torques to tau."""
+    point_loads = system.point_loads.kind.shape[0] > 0
+    if not system.python_forces and not point_loads:
+        return np.zeros((0, 6)), np.zeros((0, 6, 6)), np.zeros((0, 0, 0))
     poses, V = tree_motion(system.kinematics, base_pose, base_twist, q, dq)
-    wrench, added, extra = _call_python_forces(t, poses, _body_twists(poses, V), base_pose,
-                                               base_twist, q, dq)
-    tau += extra
-    return wrench, added
+    twists = _body_twists(poses, V)
+    nb, NE = poses.shape[0], system.points.shapes.shape[3]
+    wrench = np.zeros((nb, 6))
+    added = np.zeros((nb, 6, 6))
+    modal = np.zeros((nb, NE, 6 + NE))
+    if point_loads:
+        force = np.empty(system.nv)
+        evaluate_point_loads(system.point_loads, system.points, system.modal_index,
+                             system.gravity, t, poses, twists, q, dq, system.motion,
+                             system.scratch, wrench, added, force, modal)
+        tau += force
+    if system.python_forces:
+        python_wrench, python_added, extra, python_modal = _call_python_forces(
+            t, poses, twists, base_pose, base_twist, q, dq)
+        tau += extra
+        _add_into(wrench, python_wrench)
+        _add_into(added, python_added)
+        _add_into(modal, python_modal)
+    return wrench, added, modal
 
 
 @numba.njit(cache=True, inline="always")
@@ -192,10 +237,10 @@ def evaluate(system, t, base_pose, base_twist, q, dq):
     actuation torques (nv,), interbody wrenches (nb, 6), body accelerations (nb, 6), poses.
     """
     q_eff, dq_eff, ddq_imposed, tau = joint_inputs(system, t, q, dq)
-    wrench, added = _loads(system, t, base_pose, base_twist, q_eff, dq_eff, tau)
+    wrench, added, modal = _loads(system, t, base_pose, base_twist, q_eff, dq_eff, tau)
     base_acc, ddq, tau_out, body_wrench, body_acc, poses = mixed_dynamics_kernel(
         *system.kernel, base_pose, base_twist, q_eff, dq_eff, system.imposed, ddq_imposed, tau,
-        system.fixed_base, np.zeros(6), wrench, added)
+        system.fixed_base, np.zeros(6), wrench, added, modal)
     return q_eff, dq_eff, base_acc, ddq, tau_out, body_wrench, body_acc, poses
 
 

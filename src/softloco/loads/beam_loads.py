@@ -1,16 +1,25 @@
-"""Dead and follower loads on beams: tip wrenches and distributed wrench densities."""
+"""Dead and follower wrenches on material points: tip wrenches and distributed wrench densities.
+
+Both are point loads (:mod:`softloco.loads.points`) of the kind ``LOAD_WRENCH``: a wrench
+density fixed in the world (a dead load, ``frame='world'``) or in the point's section frame (a
+follower load, ``frame='local'``), applied at the quadrature points of a body's or beam's
+material points (:class:`DistributedLoad`) or at the end section of its line
+(:class:`TipLoad`). They act on rigid bodies, geometrically exact beams and floating-frame
+beams alike (on the modes too).
+"""
 
 import numpy as np
 
 from softloco.errors import ModelError, field_error
+from softloco.loads.points import (
+    COEF_COLUMNS,
+    LOAD_WRENCH,
+    SCALAR_COLUMNS,
+    LoadRows,
+    PointLoad,
+    point_set_of,
+)
 from softloco.validation import as_float_array
-
-
-def _local_wrench(wrench, rotation, frame):
-    """A wrench (6,) given in ``frame`` ('world' axes or 'local' section axes) in local axes."""
-    if frame == "local":
-        return wrench
-    return np.concatenate((rotation.T @ wrench[:3], rotation.T @ wrench[3:]))
 
 
 def _check_frame(frame):
@@ -19,13 +28,27 @@ def _check_frame(frame):
     return frame
 
 
-def _shift_to_origin(wrench, offset):
-    """A wrench applied at ``offset`` (3,) in a body frame, expressed about the body origin."""
-    return np.concatenate((wrench[:3], wrench[3:] + np.cross(offset, wrench[:3])))
+def _rows(model, name, frame, density, tip):
+    """LoadRows of a wrench ``density`` (n, 6) at the quadrature points, or of the wrench
+    ``tip`` (6,) at the end point, of the material points ``name``."""
+    points = point_set_of(model, name, "beam")
+    if tip is not None and points.end < 0:
+        raise field_error(ModelError, "beam", name,
+                          "its material points have no end section (a PointCloud)")
+    rows = points.count + (points.end >= 0)
+    coef = np.zeros((rows, COEF_COLUMNS))
+    if tip is None:
+        coef[:points.count, :6] = density
+    else:
+        coef[points.count, :6] = tip
+    scalars = np.zeros(SCALAR_COLUMNS)
+    scalars[0] = float(frame == "world")
+    return [LoadRows(LOAD_WRENCH, points, None, scalars, coef, np.zeros((rows, 6, 6)))]
 
 
-class TipLoad:
-    """A wrench ``[f (N); m (N m)]`` at the tip of a beam.
+class TipLoad(PointLoad):
+    """A wrench ``[f (N); m (N m)]`` at the end section of a beam (or of a rigid body's line of
+    sections), about the section's centre.
 
     ``frame='world'``: a dead load with fixed world components; ``frame='local'``: a follower
     load fixed in the tip cross-section frame.
@@ -36,21 +59,18 @@ class TipLoad:
         self.wrench = as_float_array(wrench, (6,), "wrench", ModelError)
         self.frame = _check_frame(frame)
 
-    def wrenches(self, t, model, poses, body_twists, q, dq):
-        layout = model.beam_layout(self.beam)
-        body = model.body_index(layout.segment_bodies[-1])
-        out = np.zeros((model.nb, 6))
-        local = _local_wrench(self.wrench, poses[body][:3, :3], self.frame)
-        out[body] = _shift_to_origin(local, np.array([layout.h, 0.0, 0.0]))
-        return out, None
+    def rows(self, model):
+        return _rows(model, self.beam, self.frame, None, self.wrench)
 
 
-class DistributedLoad:
-    """A wrench density along a beam, integrated over the segments' Gauss points.
+class DistributedLoad(PointLoad):
+    """A wrench density along a beam (or a rigid body's line of sections), integrated over its
+    material points.
 
     ``density(X) -> (n, 6)`` gives ``[force per length (N/m); couple per length (N)]`` at the
     abscissae ``X`` (n,), in world axes (``frame='world'``) or in the cross-section axes
-    (``frame='local'``); a constant (6,) array is accepted too.
+    (``frame='local'``); a constant (6,) array is accepted too. It is evaluated once, at the
+    points' abscissae.
     """
 
     def __init__(self, beam, density, frame="world"):
@@ -62,11 +82,11 @@ class DistributedLoad:
             self.density = lambda X: np.broadcast_to(constant, (np.size(X), 6))
         self.frame = _check_frame(frame)
 
-    def wrenches(self, t, model, poses, body_twists, q, dq):
-        bodies, offsets, X, weight = model.beam_layout(self.beam).material_point_bodies(model)
-        density = np.asarray(self.density(X), dtype=float)
-        out = np.zeros((model.nb, 6))
-        for body, x, w, wrench in zip(bodies, offsets, weight, density, strict=True):
-            local = _local_wrench(w * wrench, poses[body][:3, :3], self.frame)
-            out[body] += _shift_to_origin(local, np.array([x, 0.0, 0.0]))
-        return out, None
+    def rows(self, model):
+        X = model.point_set(self.beam, "beam").points.abscissa
+        try:
+            density = as_float_array(self.density(X.copy()), (X.size, 6), "density", ModelError)
+        except TypeError as error:
+            raise field_error(ModelError, "density", self.density,
+                              f"must map abscissae (n,) to densities (n, 6): {error}") from None
+        return _rows(model, self.beam, self.frame, density, None)

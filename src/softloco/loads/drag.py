@@ -1,4 +1,4 @@
-"""Resistive (viscous) drag on a beam: Taylor's resistive-force model, per unit length.
+"""Resistive (viscous) drag on an elongated body: Taylor's resistive-force model, per unit length.
 
 The elongated-body theory of :mod:`softloco.loads.hydrodynamics` is inviscid: a straight body
 aligned with a uniform stream feels no force at all. Real bodies also feel skin friction along
@@ -17,6 +17,16 @@ scenario uses it to show that, without the vortices, the body drifts downstream.
 import numpy as np
 
 from softloco.errors import ModelError, field_error
+from softloco.loads.flows import AmbientFlow, UniformFlow
+from softloco.loads.points import (
+    COEF_COLUMNS,
+    LOAD_DRAG,
+    SCALAR_COLUMNS,
+    LoadRows,
+    PointLoad,
+    point_set_of,
+    resultant,
+)
 from softloco.validation import as_number
 
 
@@ -26,43 +36,28 @@ def ellipse_perimeter(a, b):
     return np.pi * (a + b) * (1.0 + 3.0 * h / (10.0 + np.sqrt(4.0 - 3.0 * h)))
 
 
-def point_motion(poses, body_twists, bodies, offsets):
-    """World positions (n, 3), rotations (n, 3, 3) and section-frame velocities (n, 3) of points
-    at ``offsets`` (n,) along the x axes of ``bodies`` (n,)."""
-    R = poses[bodies, :3, :3]
-    positions = poses[bodies, :3, 3] + R[:, :, 0] * offsets[:, None]
-    V, W = body_twists[bodies, :3], body_twists[bodies, 3:]
-    velocity = V + np.cross(W, offsets[:, None] * np.array([1.0, 0.0, 0.0]))
-    return positions, R, velocity
-
-
-def point_wrenches_to_bodies(nb, bodies, offsets, forces):
-    """Body wrenches (nb, 6) about the body origins of point forces (n, 3) (body axes) applied at
-    ``offsets`` (n,) along the bodies' x axes."""
-    out = np.zeros((nb, 6))
-    moments = np.cross(offsets[:, None] * np.array([1.0, 0.0, 0.0]), forces)
-    np.add.at(out, bodies, np.concatenate((forces, moments), axis=1))
-    return out
-
-
-class ResistiveDrag:
-    """Skin friction and form drag on the geometrically exact beam ``beam`` in ``flow``.
+class ResistiveDrag(PointLoad):
+    """Skin friction and form drag on the sections of the body or beam ``body`` in ``flow``.
 
     Parameters
     ----------
-    beam : str                  name of the beam in the model.
+    body : str                  a body or beam whose material points are a line of elliptic
+                                sections (a beam, or ``points=ElongatedBody(..., section=...)``).
     flow : AmbientFlow, optional  the fluid's velocity field (default: at rest).
     fluid_density : float       kg/m^3.
     friction_coefficient : float  C_f (skin friction on the wetted perimeter); 0.01 is typical of
                                   a fish-sized body at Re ~ 1e5.
     form_coefficient : float    C_D across the body (about 1 for an elliptic cylinder).
+
+    The per-point density is :func:`softloco.loads.kernels.drag_density`.
     """
 
-    def __init__(self, beam, flow=None, fluid_density=1000.0, friction_coefficient=0.01,
+    def __init__(self, body, flow=None, fluid_density=1000.0, friction_coefficient=0.01,
                  form_coefficient=1.0):
-        from softloco.loads.flows import AmbientFlow, UniformFlow
-
-        self.beam = beam
+        if not isinstance(body, str):
+            raise field_error(ModelError, "body", body,
+                              "must be the name of a body or beam of the model")
+        self.body = body
         self.flow = UniformFlow() if flow is None else flow
         if not isinstance(self.flow, AmbientFlow):
             raise field_error(ModelError, "flow", flow, "must be a softloco AmbientFlow")
@@ -71,37 +66,36 @@ class ResistiveDrag:
                                               ModelError, 0.0, True)
         self.form_coefficient = as_number(form_coefficient, "form_coefficient", ModelError, 0.0,
                                           True)
-        self._cache = None
 
-    def _points(self, model):
-        if self._cache is None or self._cache[0] is not model:
-            layout = model.beam_layout(self.beam)
-            bodies, offsets, X, weight = layout.material_point_bodies(model)
-            p = layout.beam.section.properties(X)
-            half_rho = 0.5 * self.fluid_density * weight
-            coefficients = np.column_stack((
-                half_rho * self.friction_coefficient * ellipse_perimeter(p.half_width, p.half_height),
-                half_rho * self.form_coefficient * 2.0 * p.half_height,
-                half_rho * self.form_coefficient * 2.0 * p.half_width))
-            self._cache = (model, bodies, offsets, coefficients)
-        return self._cache[1:]
+    def rows(self, model):
+        """The load's :class:`~softloco.loads.points.LoadRows` on ``model`` (checked)."""
+        points = point_set_of(model, self.body, "body")
+        section = points.points.section
+        if section is None or not callable(getattr(section, "properties", None)):
+            raise field_error(ModelError, f"section of {self.body!r}", section,
+                              "must be an EllipticSection (or CircularSection) of a line of "
+                              "sections (a beam, or points=ElongatedBody(..., section=...))")
+        p = section.properties(points.points.abscissa)
+        half_rho = 0.5 * self.fluid_density
+        rows = points.count + (points.end >= 0)
+        coef = np.zeros((rows, COEF_COLUMNS))
+        coef[:points.count, 0] = half_rho * self.friction_coefficient * ellipse_perimeter(
+            p.half_width, p.half_height)
+        coef[:points.count, 1] = half_rho * self.form_coefficient * 2.0 * p.half_height
+        coef[:points.count, 2] = half_rho * self.form_coefficient * 2.0 * p.half_width
+        return [LoadRows(LOAD_DRAG, points, self.flow, np.zeros(SCALAR_COLUMNS), coef,
+                         np.zeros((rows, 6, 6)))]
 
-    def point_forces(self, t, model, poses, body_twists):
-        """Drag forces (n, 3) at the material points, section axes (N, weights included)."""
-        bodies, offsets, coefficients = self._points(model)
-        positions, R, velocity = point_motion(poses, body_twists, bodies, offsets)
-        fluid = np.einsum("kba,kb->ka", R, self.flow.evaluate(positions, t).velocity)
-        relative = velocity - fluid
-        return -coefficients * np.abs(relative) * relative
-
-    def wrenches(self, t, model, poses, body_twists, q, dq):
-        bodies, offsets, _ = self._points(model)
-        forces = self.point_forces(t, model, poses, body_twists)
-        return point_wrenches_to_bodies(model.nb, bodies, offsets, forces), None
+    def describe(self):
+        return (f"ResistiveDrag(body={self.body!r}, flow={type(self.flow).__name__}, "
+                f"fluid_density={self.fluid_density}, "
+                f"friction_coefficient={self.friction_coefficient}, "
+                f"form_coefficient={self.form_coefficient})")
 
     def report(self, t, model, poses, body_twists, q, dq):
-        """``<beam>.drag_force`` (3,): the total drag force, world axes (N)."""
-        bodies, _, _ = self._points(model)
-        forces = self.point_forces(t, model, poses, body_twists)
-        world = np.einsum("kab,kb->a", poses[bodies, :3, :3], forces)
-        return {f"{self.beam}.drag_force": world}
+        """``<body>.drag_force`` (3,): the total drag force, world axes (N)."""
+        motion, scratch, _, _, _, _ = self.evaluate(t, model, poses, body_twists, q, dq)
+        points = model.point_set(self.body)
+        force, _, _ = resultant(motion, scratch.density, model.point_table.weight, points.first,
+                             points.count, np.zeros(3))
+        return {f"{self.body}.drag_force": force}

@@ -1,8 +1,8 @@
-"""Large-amplitude elongated-body theory (LAEBT) of a swimming beam in an ambient flow.
+"""Large-amplitude elongated-body theory (LAEBT) of a swimming body in an ambient flow.
 
 The reactive hydrodynamic load of the paper's Appendix 1.2 (eqs. 43-48, after Candelier, Porez
-and Boyer 2013; Boyer et al. 2010, Candelier, Boyer and Leroyer 2011 in a fluid at rest) on a
-geometrically exact beam with elliptic sections, applied at the Gauss points of its segments.
+and Boyer 2013; Boyer et al. 2010, Candelier, Boyer and Leroyer 2011 in a fluid at rest) on an
+elongated body with elliptic sections (a beam or a rigid body), applied at its material points.
 
 Notation (docs/physics.md#conventions)
 --------------------------------------
@@ -104,19 +104,30 @@ steps against 1562), Radau does not care (0.02 s in the 0.57 m/s stream: 336 aga
 steps). From ~80 segments on the nose segment becomes indefinite, and the load refuses the
 model (ModelError naming ``flow_couple``).
 
-Performance: the per-point arithmetic is one Numba kernel; everything constant (points, offsets,
-weights, section coefficients, the segments' added inertias) is computed once per model (cached
-on the model object). Measured, 50 segments x 6 Gauss points + tip: ``wrenches`` 13-27 us in a
-fluid at rest, 30-40 us with a UniformFlow of which ~11 us is the flow's own ``evaluate``
-(kernel alone ~12 us) on this 2-core machine.
+Where it acts: on the material points of any elongated body (:mod:`softloco.model.points`):
+the Gauss points of a geometrically exact beam's segments, the sections of a floating-frame
+beam (its added inertia then reaches the modes), or a rigid body declared with
+``points=ElongatedBody(length, section)``; the tip wrench at the line's end section. The
+per-point density is :func:`softloco.loads.kernels.hydrodynamic_density`, evaluated inside the
+compiled step loop (:mod:`softloco.loads.points`).
 """
 
 
-import numba
 import numpy as np
 
 from softloco.bodies.sections import EllipticSection
-from softloco.errors import ModelError, StateError, field_error
+from softloco.errors import ModelError, field_error
+from softloco.loads.flows import AmbientFlow
+from softloco.loads.points import (
+    COEF_COLUMNS,
+    LOAD_HYDRODYNAMICS,
+    SCALAR_COLUMNS,
+    LoadRows,
+    PointLoad,
+    point_set_of,
+    rest_definiteness,
+    resultant,
+)
 from softloco.validation import as_flag, as_number
 
 FLOW_COUPLES = ("derived", "none")
@@ -142,207 +153,21 @@ def _couple_coefficients(a, b, da, db, fluid_density):
     return scale * (a * db + 3.0 * b * da), scale * (b * da + 3.0 * a * db)
 
 
-# ---------------------------------------------------------------------------------------------
-# Compiled kernels
-# ---------------------------------------------------------------------------------------------
-# coef columns
-_M2, _M3, _I1, _MB, _MTA, _MTN = range(6)
-
-
-@numba.njit(cache=True)
-def _point_positions(poses, body, offset):
-    """World positions (n, 3) of the points ``offset[i] e1`` of the frames ``poses[body[i]]``."""
-    n = body.shape[0]
-    out = np.empty((n, 3))
-    for i in range(n):
-        j = body[i]
-        x = offset[i]
-        for r in range(3):
-            out[i, r] = poses[j, r, 3] + poses[j, r, 0] * x
-    return out
-
-
-@numba.njit(cache=True)
-def _hydrodynamic_wrenches(poses, twists, body, offset, weight, coef, velocity, gradient, rate,
-                           gravity, wake, nb):
-    """Body wrenches (nb, 6) of the LAEBT load without its added-inertia part, and the tip
-    (wake) wrench (7,): [0:6] in the tip section frame about the tip, [6] its power in the
-    relative motion ``F . eta_r`` (W).
-
-    Points 0..n-1 are Gauss points (weights ``weight``); point n (if ``wake``) is the tip.
-    ``velocity``, ``gradient``, ``rate``: flow at the points, world axes.
-    """
-    n = weight.shape[0]
-    out = np.zeros((nb, 6))
-    tip = np.zeros(7)
-    count = n + 1 if wake else n
-    Vf = np.empty(3)
-    at = np.empty(3)
-    gl = np.empty(3)
-    work = np.empty((7, 3))
-    vw, pw, Gv, GV, GP, GlV, GlP = work[0], work[1], work[2], work[3], work[4], work[5], work[6]
-    for i in range(count):
-        j = body[i]
-        x = offset[i]
-        R = poses[j, :3, :3]
-        w1, w2, w3 = twists[j, 3], twists[j, 4], twists[j, 5]
-        # point velocity V + Omega x (x e1)
-        V1 = twists[j, 0]
-        V2 = twists[j, 1] + x * w3
-        V3 = twists[j, 2] - x * w2
-        for r in range(3):
-            Vf[r] = R[0, r] * velocity[i, 0] + R[1, r] * velocity[i, 1] + R[2, r] * velocity[i, 2]
-        m2, m3, I1 = coef[i, _M2], coef[i, _M3], coef[i, _I1]
-        Vr1, Vr2, Vr3 = V1 - Vf[0], V2 - Vf[1], V3 - Vf[2]
-        P2, P3 = m2 * Vr2, m3 * Vr3       # P1 = 0
-        Pi1 = I1 * w1                     # angular impulse (I1 w1, 0, 0)
-        if i == n:
-            # tip (eq. 44): F = (M eta_r)(e1^T eta_r) - (1/2)(eta_r^T M eta_r) e1
-            half_energy = 0.5 * (Vr2 * P2 + Vr3 * P3 + w1 * Pi1)
-            f1, f2, f3 = -half_energy, P2 * Vr1, P3 * Vr1
-            tip[0], tip[1], tip[2] = f1, f2, f3
-            tip[3], tip[4], tip[5] = Pi1 * Vr1, 0.0, 0.0
-            tip[6] = f1 * Vr1 + f2 * Vr2 + f3 * Vr3 + tip[3] * w1
-            out[j, 0] += f1
-            out[j, 1] += f2
-            out[j, 2] += f3
-            out[j, 3] += Pi1 * Vr1
-            out[j, 4] += -x * f3
-            out[j, 5] += x * f2
-            continue
-        # world-frame products with the gradient: G v, G (R V), G (R P)
-        for r in range(3):
-            vw[r] = R[r, 0] * V1 + R[r, 1] * V2 + R[r, 2] * V3
-            pw[r] = R[r, 1] * P2 + R[r, 2] * P3
-        for r in range(3):
-            Gv[r] = (gradient[i, r, 0] * velocity[i, 0] + gradient[i, r, 1] * velocity[i, 1]
-                     + gradient[i, r, 2] * velocity[i, 2])
-            GV[r] = gradient[i, r, 0] * vw[0] + gradient[i, r, 1] * vw[1] + gradient[i, r, 2] * vw[2]
-            GP[r] = gradient[i, r, 0] * pw[0] + gradient[i, r, 1] * pw[1] + gradient[i, r, 2] * pw[2]
-        # local: R^T d_t v, R^T (d_t v + G v - g) (fluid acceleration minus gravity), G_l V, G_l P
-        for r in range(3):
-            at[r] = R[0, r] * rate[i, 0] + R[1, r] * rate[i, 1] + R[2, r] * rate[i, 2]
-            gl[r] = (R[0, r] * (rate[i, 0] + Gv[0] - gravity[0])
-                     + R[1, r] * (rate[i, 1] + Gv[1] - gravity[1])
-                     + R[2, r] * (rate[i, 2] + Gv[2] - gravity[2]))
-            GlV[r] = R[0, r] * GV[0] + R[1, r] * GV[1] + R[2, r] * GV[2]
-            GlP[r] = R[0, r] * GP[0] + R[1, r] * GP[1] + R[2, r] * GP[2]
-        # q = Omega x V_f - R^T d_t v_f - G_l V   (d V_r / dt = V_dot + q)
-        q2 = w3 * Vf[0] - w1 * Vf[2] - at[1] - GlV[1]
-        q3 = w1 * Vf[1] - w2 * Vf[0] - at[2] - GlV[2]
-        mb = coef[i, _MB]
-        # f = -m_f q - Omega x P + m_b (gamma_l - g_l) - G_l P,  P = (0, P2, P3)
-        f1 = -(w2 * P3 - w3 * P2) + mb * gl[0] - GlP[0]
-        f2 = -m2 * q2 + w1 * P3 + mb * gl[1] - GlP[1]
-        f3 = -m3 * q3 - w1 * P2 + mb * gl[2] - GlP[2]
-        # m = -V_r x P - Omega x (Pi1, 0, 0) + couples (eq. 48, derived)
-        c1 = -(Vr2 * P3 - Vr3 * P2)
-        c2 = -(Vr3 * 0.0 - Vr1 * P3) - w3 * Pi1 + coef[i, _MTN] * q3
-        c3 = -(Vr1 * P2 - Vr2 * 0.0) + w2 * Pi1 - coef[i, _MTA] * q2
-        wt = weight[i]
-        out[j, 0] += wt * f1
-        out[j, 1] += wt * f2
-        out[j, 2] += wt * f3
-        # about the segment origin: m + (x e1) x f
-        out[j, 3] += wt * c1
-        out[j, 4] += wt * (c2 - x * f3)
-        out[j, 5] += wt * (c3 + x * f2)
-    return out, tip
-
-
-# ---------------------------------------------------------------------------------------------
-# The load
-# ---------------------------------------------------------------------------------------------
-class _Setup:
-    """Constant per-model arrays of an :class:`ElongatedBodyHydrodynamics` load."""
-
-    def __init__(self, load, model):
-        layout = model.beam_layout(load.beam)
-        section = layout.beam.section
-        if not isinstance(section, EllipticSection):
-            raise field_error(ModelError, f"section of beam {load.beam!r}", section,
-                              "must be an EllipticSection (or CircularSection)")
-        point_bodies, offsets, X, weight = layout.material_point_bodies(model)
-        bodies = np.array([model.body_index(name) for name in layout.segment_bodies],
-                          dtype=np.int64)
-        length = layout.beam.length
-        # Gauss points, then the tip X = l on the last segment (x = h)
-        X_all = np.concatenate((X, [length]))
-        self.body = np.concatenate((point_bodies, bodies[-1:]))
-        self.offset = np.concatenate((offsets, [layout.h]))
-        self.weight = np.ascontiguousarray(weight, dtype=float)
-        a = self._profile(section.half_width, X_all, "half_width", load.beam)
-        b = self._profile(section.half_height, X_all, "half_height", load.beam)
-        rho = load.fluid_density
-        m2, m3, I1, mb = elliptic_added_mass(a, b, rho)
-        coef = np.zeros((X_all.size, 6))
-        coef[:, _M2], coef[:, _M3], coef[:, _I1], coef[:, _MB] = m2, m3, I1, mb
-        if load.flow_couple == "derived":
-            delta = 1e-6 * length
-            lo, hi = np.clip(X - delta, 0.0, length), np.clip(X + delta, 0.0, length)
-            da = (self._profile(section.half_width, hi, "half_width", load.beam)
-                  - self._profile(section.half_width, lo, "half_width", load.beam)) / (hi - lo)
-            db = (self._profile(section.half_height, hi, "half_height", load.beam)
-                  - self._profile(section.half_height, lo, "half_height", load.beam)) / (hi - lo)
-            mta, mtn = _couple_coefficients(a[:-1], b[:-1], da, db, rho)
-            coef[:-1, _MTA], coef[:-1, _MTN] = mta, mtn
-        self.coef = coef
-        # added inertia per segment: sum_w Ad_x^T M_p Ad_x, Ad_x = [[I, -x e1^], [0, I]]
-        added = np.zeros((model.nb, 6, 6))
-        e1_hat = np.array([[0.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]])
-        for i in range(X.size):
-            Mp = np.diag([0.0, m2[i], m3[i], I1[i], 0.0, 0.0])
-            Mp[1, 5] = Mp[5, 1] = coef[i, _MTA]
-            Mp[2, 4] = Mp[4, 2] = -coef[i, _MTN]
-            T = np.eye(6)
-            T[:3, 3:] = -self.offset[i] * e1_hat
-            added[self.body[i]] += weight[i] * (T.T @ Mp @ T)
-        self._check_definite(model, bodies, added, load)
-        self.added = added
-        gravity = np.asarray(model.gravity, dtype=float)
-        self.gravity = gravity.copy() if load.buoyancy else np.zeros(3)
-        n = X_all.size
-        self.rest = (np.zeros((n, 3)), np.zeros((n, 3, 3)), np.zeros((n, 3)))
-        self.npoints = n
-
-    @staticmethod
-    def _profile(function, X, field, beam):
-        values = np.asarray(function(X), dtype=float) * np.ones_like(X)
-        bad = ~np.isfinite(values) | (values < 0.0)
-        if bad.any():
-            k = int(np.flatnonzero(bad)[0])
-            raise field_error(ModelError, f"{field} of beam {beam!r}", float(values[k]),
-                              f"must be finite and >= 0 (at X = {float(X[k]):.6g} m)")
-        return values
-
-    @staticmethod
-    def _check_definite(model, bodies, added, load):
-        """The body inertia plus the added inertia of every segment must stay positive definite
-        (the derived eq. 48 coupling can break it on very short, steeply tapered segments)."""
-        for k, j in enumerate(bodies):
-            total = model.body_inertia[j] + added[j]
-            if np.linalg.eigvalsh(0.5 * (total + total.T))[0] <= 0.0:
-                raise field_error(
-                    ModelError, "flow_couple", load.flow_couple,
-                    f"makes the inertia of segment {k} of beam {load.beam!r} indefinite "
-                    "(segments too short for the section slopes): use fewer segments or "
-                    "flow_couple='none'")
-
-
-class ElongatedBodyHydrodynamics:
-    """Reactive LAEBT hydrodynamics (eqs. 43-48) on the geometrically exact beam ``beam``.
+class ElongatedBodyHydrodynamics(PointLoad):
+    """Reactive LAEBT hydrodynamics (eqs. 43-48) on the sections of an elongated body.
 
     Parameters
     ----------
-    beam : str
-        Name of a geometrically exact beam of the model with an elliptic (or circular) section.
+    body : str
+        A body or beam of the model whose material points are a line of elliptic (or circular)
+        sections: a geometrically exact or floating-frame beam, or a rigid body declared with
+        ``points=ElongatedBody(length, section=EllipticSection(...))``.
     flow : AmbientFlow, optional
-        Ambient flow (:mod:`softloco.loads.flows`: ``evaluate(points (n, 3), t)`` returning a
-        FlowSample); None is a fluid at rest.
+        Ambient flow (:mod:`softloco.loads.flows`); None is a fluid at rest.
     fluid_density : float
         rho, kg/m^3.
     wake : bool
-        Apply the tip wrench of eq. 44 at X = l (vorticity shed at the tail).
+        Apply the tip wrench of eq. 44 at the end section X = l (vorticity shed at the tail).
     flow_couple : {"derived", "none"}
         The couple of eq. 48 with the derived coefficients and its reciprocal term in the added
         inertia, or none (module docstring).
@@ -350,84 +175,101 @@ class ElongatedBodyHydrodynamics:
         Add the hydrostatic buoyancy ``-rho A g`` (g the model's gravity) to the Froude-Krylov
         force; nothing when the model has no gravity.
 
-    ``wrenches`` returns the wrench on each segment (body frame, about its origin) without the
-    acceleration term, and the added inertia (nb, 6, 6): the load ``-A eta_dot`` of
-    ``-M_f d(eta_r)/dt`` (and of the eq. 48 couple), constant in the segment frames.
-    ``report`` gives, in world axes: ``hydro_force`` (3,) N and ``hydro_moment`` (3,) N m about
-    the base origin of the hydrodynamic load EXCLUDING the added-mass reaction ``-A eta_dot``
-    (it needs the accelerations, which a load does not see), ``wake_force`` / ``wake_moment``,
-    the same for the tip wrench alone (zero with ``wake=False``), and ``wake_power`` (1,) W,
-    the tip wrench's power in the relative motion ``F(l) . eta_r(l) = (eta_r^T M_f eta_r)
-    (e1^T eta_r) / 2``: minus the kinetic energy shed into the wake per unit time.
+    Through the loads interface, ``wrenches`` gives the wrench on each body (body frame, about
+    its origin) without the acceleration term, and the added inertia: the load ``-A eta_dot``
+    of ``-M_f d(eta_r)/dt`` (and of the eq. 48 couple), on the modes too for a floating-frame
+    body. ``report`` gives, in world axes: ``hydro_force`` (3,) N and ``hydro_moment`` (3,) N m
+    about the base origin of the hydrodynamic load EXCLUDING the added-mass reaction
+    ``-A eta_dot`` (it needs the accelerations, which a load does not see), ``wake_force`` /
+    ``wake_moment``, the same for the tip wrench alone (zero with ``wake=False``), and
+    ``wake_power`` (1,) W, the tip wrench's power in the relative motion ``F(l) . eta_r(l) =
+    (eta_r^T M_f eta_r) (e1^T eta_r) / 2``: minus the kinetic energy shed into the wake per
+    unit time.
     """
 
-    def __init__(self, beam, flow=None, fluid_density=1000.0, wake=True, flow_couple="derived",
+    def __init__(self, body, flow=None, fluid_density=1000.0, wake=True, flow_couple="derived",
                  buoyancy=True):
-        if not isinstance(beam, str):
-            raise field_error(ModelError, "beam", beam, "must be the name of a beam of the model")
-        if flow is not None and not callable(getattr(flow, "evaluate", None)):
+        if not isinstance(body, str):
+            raise field_error(ModelError, "body", body,
+                              "must be the name of a body or beam of the model")
+        if flow is not None and not isinstance(flow, AmbientFlow):
             raise field_error(ModelError, "flow", flow,
-                              "must be None (fluid at rest) or an AmbientFlow with evaluate()")
+                              "must be None (fluid at rest) or a softloco AmbientFlow")
         rho = as_number(fluid_density, "fluid_density", ModelError, minimum=0.0)
         wake, buoyancy = as_flag(wake, "wake", ModelError), as_flag(buoyancy, "buoyancy", ModelError)
         if flow_couple not in FLOW_COUPLES:
             raise field_error(ModelError, "flow_couple", flow_couple,
                               f"must be one of {list(FLOW_COUPLES)}")
-        self.beam = beam
+        self.body = body
         self.flow = flow
         self.fluid_density = rho
         self.wake = wake
         self.flow_couple = flow_couple
         self.buoyancy = buoyancy
-        self._setups = {}
 
-    def _setup(self, model):
-        entry = self._setups.get(id(model))
-        if entry is None or entry[0] is not model:
-            entry = (model, _Setup(self, model))   # the model is kept: its id stays unique
-            self._setups[id(model)] = entry
-        return entry[1]
+    def rows(self, model):
+        """The load's :class:`~softloco.loads.points.LoadRows` on ``model`` (checked)."""
+        points = point_set_of(model, self.body, "body")
+        section, length = points.points.section, points.points.length
+        if not isinstance(section, EllipticSection) or length is None:
+            raise field_error(ModelError, f"section of {self.body!r}", section,
+                              "must be an EllipticSection (or CircularSection) of a line of "
+                              "sections (a beam, or points=ElongatedBody(..., section=...))")
+        X = np.append(points.points.abscissa, length)       # the points, then the end
+        a = _profile(section.half_width, X, "half_width", self.body)
+        b = _profile(section.half_height, X, "half_height", self.body)
+        rho = self.fluid_density
+        m2, m3, I1, mb = elliptic_added_mass(a, b, rho)
+        coef = np.zeros((X.size, COEF_COLUMNS))
+        coef[:, 0], coef[:, 1], coef[:, 2], coef[:, 3] = m2, m3, I1, mb
+        if self.flow_couple == "derived":
+            delta = 1e-6 * length
+            lo, hi = np.clip(X[:-1] - delta, 0.0, length), np.clip(X[:-1] + delta, 0.0, length)
+            da = (_profile(section.half_width, hi, "half_width", self.body)
+                  - _profile(section.half_width, lo, "half_width", self.body)) / (hi - lo)
+            db = (_profile(section.half_height, hi, "half_height", self.body)
+                  - _profile(section.half_height, lo, "half_height", self.body)) / (hi - lo)
+            coef[:-1, 4], coef[:-1, 5] = _couple_coefficients(a[:-1], b[:-1], da, db, rho)
+        added = np.zeros((X.size, 6, 6))
+        for k in range(X.size - 1):
+            added[k] = np.diag([0.0, m2[k], m3[k], I1[k], 0.0, 0.0])
+            added[k, 1, 5] = added[k, 5, 1] = coef[k, 4]
+            added[k, 2, 4] = added[k, 4, 2] = -coef[k, 5]
+        scalars = np.zeros(SCALAR_COLUMNS)
+        scalars[0], scalars[1] = float(self.wake), float(self.buoyancy)
+        rows = [LoadRows(LOAD_HYDRODYNAMICS, points, self.flow, scalars, coef, added)]
+        rest_definiteness(model, rows, "flow_couple", self.flow_couple,
+                          "sections too short for the section slopes; use fewer segments or "
+                          "flow_couple='none'")
+        return rows
 
-    def _flow_at(self, setup, poses, t):
-        if self.flow is None:
-            return setup.rest
-        points = _point_positions(poses, setup.body, setup.offset)
-        sample = self.flow.evaluate(points, t)
-        n = setup.npoints
-        velocity = np.ascontiguousarray(sample.velocity, dtype=np.float64)
-        gradient = np.ascontiguousarray(sample.gradient, dtype=np.float64)
-        rate = np.ascontiguousarray(sample.time_derivative, dtype=np.float64)
-        if velocity.shape != (n, 3) or gradient.shape != (n, 3, 3) or rate.shape != (n, 3):
-            raise field_error(StateError, f"flow sample of {type(self.flow).__name__}",
-                              (velocity.shape, gradient.shape, rate.shape),
-                              f"must have shapes ({n}, 3), ({n}, 3, 3), ({n}, 3)")
-        return velocity, gradient, rate
-
-    def _compute(self, t, model, poses, body_twists):
-        setup = self._setup(model)
-        poses = np.ascontiguousarray(poses, dtype=np.float64)
-        twists = np.ascontiguousarray(body_twists, dtype=np.float64)
-        velocity, gradient, rate = self._flow_at(setup, poses, t)
-        wrench, tip = _hydrodynamic_wrenches(
-            poses, twists, setup.body, setup.offset, setup.weight, setup.coef, velocity,
-            gradient, rate, setup.gravity, self.wake, model.nb)
-        return setup, wrench, tip
-
-    def wrenches(self, t, model, poses, body_twists, q, dq):
-        """``(external_wrench (nb, 6), added_inertia (nb, 6, 6))``, body frames (see class)."""
-        setup, wrench, _ = self._compute(t, model, poses, body_twists)
-        return wrench, setup.added.copy()
+    def describe(self):
+        return (f"ElongatedBodyHydrodynamics(body={self.body!r}, flow={type(self.flow).__name__}, "
+                f"fluid_density={self.fluid_density}, wake={self.wake}, "
+                f"flow_couple={self.flow_couple!r}, buoyancy={self.buoyancy})")
 
     def report(self, t, model, poses, body_twists, q, dq):
         """World-axis resultants about the base origin (added-mass reaction excluded)."""
-        setup, wrench, tip = self._compute(t, model, poses, body_twists)
-        poses = np.asarray(poses, dtype=float)
-        R, p = poses[:, :3, :3], poses[:, :3, 3] - poses[0, :3, 3]
-        f = np.einsum("kab,kb->ka", R, wrench[:, :3])
-        m = np.einsum("kab,kb->ka", R, wrench[:, 3:]) + np.cross(p, f)
-        last = setup.body[-1]
-        tip_point = p[last] + R[last, :, 0] * setup.offset[-1]
-        tip_force = R[last] @ tip[:3]
-        tip_moment = R[last] @ tip[3:6] + np.cross(tip_point, tip_force)
-        return {"hydro_force": f.sum(axis=0), "hydro_moment": m.sum(axis=0),
-                "wake_force": tip_force, "wake_moment": tip_moment, "wake_power": tip[6:7]}
+        motion, scratch, _, _, _, _ = self.evaluate(t, model, poses, body_twists, q, dq)
+        points = model.point_set(self.body)
+        origin = np.asarray(poses, dtype=float)[0, :3, 3]
+        force, moment, _ = resultant(motion, scratch.density, model.point_table.weight,
+                                  points.first, points.count + 1, origin)
+        end = points.end
+        wake_force, wake_moment, _ = resultant(motion, scratch.density, model.point_table.weight,
+                                            end, 1, origin)
+        eta = motion.twist[end].copy()
+        eta[:3] -= motion.pose[end, :3, :3].T @ scratch.velocity[end]
+        return {"hydro_force": force, "hydro_moment": moment, "wake_force": wake_force,
+                "wake_moment": wake_moment,
+                "wake_power": np.array([scratch.density[end] @ eta])}
+
+
+def _profile(function, X, field, body):
+    values = np.asarray(function(X), dtype=float) * np.ones_like(X)
+    bad = ~np.isfinite(values) | (values < 0.0)
+    if bad.any():
+        k = int(np.flatnonzero(bad)[0])
+        raise field_error(ModelError, f"{field} of {body!r}", float(values[k]),
+                          f"must be finite and >= 0 (at X = {float(X[k]):.6g} m)")
+    return values

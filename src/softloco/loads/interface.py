@@ -6,7 +6,8 @@ A load is any object with
     ``t`` (s); ``poses`` (nb, 4, 4) body to world; ``body_twists`` (nb, 6) body frames
     ``[m/s; rad/s]``; ``q``, ``dq`` (nv,) joint and modal coordinates and velocities (imposed
     ones from their laws). All inputs are read-only. Returns ``(external_wrench,
-    added_inertia)`` or ``(external_wrench, added_inertia, generalized_force)``:
+    added_inertia)``, ``(external_wrench, added_inertia, generalized_force)`` or
+    ``(external_wrench, added_inertia, generalized_force, added_modal_inertia)``:
 
     * ``external_wrench`` (nb, 6) or None: ``[f (N); m (N m)]`` on each body, body frame, about
       the body origin;
@@ -14,6 +15,13 @@ A load is any object with
       mass), which enters the articulated inertias exactly;
     * ``generalized_force`` (nv,) or None: forces on the coordinates; at the modal coordinates
       of a floating-frame body, the projection ``J^T F`` of loads on its sections.
+    * ``added_modal_inertia`` (nb, NE, 6 + NE) or None: the modal blocks of an added inertia
+      on floating-frame bodies (see :func:`softloco.mixed_dynamics`).
+
+The loads of :mod:`softloco.loads` are compiled point loads
+(:class:`softloco.loads.points.PointLoad`): ``simulate`` evaluates them inside its compiled
+step loop and calls none of these methods there; any other object with this interface is a
+Python load, called once per evaluation (the slow path, about 40 us per call more).
 
 ``report(t, model, poses, body_twists, q, dq)`` (optional)
     ``{name: array}`` recorded at every sample in ``Trajectory.load_reports``.
@@ -34,14 +42,16 @@ def _checked(array, shape, field, load):
 
 def sum_loads(loads, t, model, poses, body_twists, q, dq):
     """Sum of the loads' outputs: external wrench (nb, 6) or None, added inertia (nb, 6, 6) or
-    None, generalized force (nv,) (zeros without any)."""
+    None, generalized force (nv,) (zeros without any), added modal inertia (nb, NE, 6 + NE) or
+    None."""
     nb = model.nb
-    wrench, added, force = None, None, np.zeros(model.nv)
+    NE = model.modal_point_shapes.shape[3]
+    wrench, added, force, modal = None, None, np.zeros(model.nv), None
     for load in loads:
         out = load.wrenches(t, model, poses, body_twists, q, dq)
-        if not isinstance(out, tuple | list) or len(out) not in (2, 3):
+        if not isinstance(out, tuple | list) or len(out) not in (2, 3, 4):
             raise field_error(StateError, f"wrenches() of load {type(load).__name__}", out,
-                              "must return a tuple of 2 or 3 items (arrays or None)")
+                              "must return a tuple of 2 to 4 items (arrays or None)")
         w, a = out[0], out[1]
         if w is not None:
             w = _checked(w, (nb, 6), "external_wrench", load)
@@ -49,6 +59,9 @@ def sum_loads(loads, t, model, poses, body_twists, q, dq):
         if a is not None:
             a = _checked(a, (nb, 6, 6), "added_inertia", load)
             added = a if added is None else added + a
-        if len(out) == 3 and out[2] is not None:
+        if len(out) >= 3 and out[2] is not None:
             force += _checked(out[2], (model.nv,), "generalized_force", load)
-    return wrench, added, force
+        if len(out) == 4 and out[3] is not None:
+            m = _checked(out[3], (nb, NE, 6 + NE), "added_modal_inertia", load)
+            modal = m if modal is None else modal + m
+    return wrench, added, force, modal

@@ -10,8 +10,9 @@ from softloco.model.joints import (
     RevoluteJoint,
 )
 from softloco.model.model import Model
+from softloco.model.points import ElongatedBody, LiftingSurface, PointCloud
 
 __all__ = [
-    "ExponentialJoint", "FixedJoint", "Joint", "Model", "ModelBuilder", "PrismaticJoint",
-    "RevoluteJoint", "RigidInertia", "translation",
+    "ElongatedBody", "ExponentialJoint", "FixedJoint", "Joint", "LiftingSurface", "Model",
+    "ModelBuilder", "PointCloud", "PrismaticJoint", "RevoluteJoint", "RigidInertia", "translation",
 ]

@@ -9,6 +9,7 @@ from softloco.errors import ModelError, field_error
 from softloco.model.inertia import RigidInertia
 from softloco.model.joints import JOINT_FREE, Joint
 from softloco.model.model import Model
+from softloco.model.points import PointSet
 from softloco.validation import as_float_array, as_rigid_transform
 
 
@@ -38,7 +39,8 @@ def _transactional(method):
         try:
             return method(self, *args, **kwargs)
         except BaseException:
-            self._bodies, self._names, self._joint_names, self._frames, self._beams = saved
+            (self._bodies, self._names, self._joint_names, self._frames, self._beams,
+             self._point_sets) = saved
             raise
         finally:
             self._in_call = False
@@ -76,29 +78,34 @@ class ModelBuilder:
         self._joint_names = set()
         self._frames = {}
         self._beams = {}
+        self._point_sets = {}
         self._in_call = False
 
     def _description(self):
         """Copies of everything the ``add_*`` methods change (O(bodies), a few us each; the beam
         layouts are immutable values)."""
         return (list(self._bodies), set(self._names), set(self._joint_names), dict(self._frames),
-                dict(self._beams))
+                dict(self._beams), dict(self._point_sets))
 
     @_transactional
-    def add_base(self, name, inertia):
-        """Add the free-floating reference body (body 0); must be called first and once."""
+    def add_base(self, name, inertia, *, points=None):
+        """Add the free-floating reference body (body 0); must be called first and once.
+        ``points``: its material points, as in :meth:`add_body`."""
         if self._bodies:
             raise field_error(ModelError, "base", name, "the base must be added first and only once")
         self._check_name(name)
-        self._bodies.append(
-            BodyDescription(name, None, None, None, np.eye(4), _check_inertia(inertia, name))
-        )
+        description = BodyDescription(name, None, None, None, np.eye(4),
+                                      _check_inertia(inertia, name))
+        point_set = _declared_points(points, name)
+        self._bodies.append(description)
         self._names.add(name)
+        if point_set is not None:
+            self._point_sets[name] = point_set
         return name
 
     @_transactional
     def add_body(self, name, parent, joint, inertia, placement=None, joint_name=None, *,
-                 modal=None):
+                 points=None, modal=None):
         """Add a body attached to ``parent`` by ``joint``.
 
         Parameters
@@ -116,6 +123,9 @@ class ModelBuilder:
             Pose of the joint frame in the parent body frame; identity by default.
         joint_name : str, optional
             Name of the joint; ``name`` by default.
+        points : ElongatedBody, LiftingSurface or PointCloud, optional
+            The body's material points, where loads of the environment act on it
+            (:mod:`softloco.model.points`); the point set is named ``name``.
         modal : softloco.bodies.ffa.ModalBody, optional
             Makes the body a floating-frame (modal) body deforming on its modes; set by
             :class:`~softloco.bodies.FloatingFrame` (``add_beam``), not by hand.
@@ -138,11 +148,23 @@ class ModelBuilder:
         description = BodyDescription(
             name, parent, joint, joint_name, placement, _check_inertia(inertia, name), modal
         )
+        point_set = _declared_points(points, name)
         # register the names only once every check has passed, so a failed call can be retried
         self._names.add(name)
         self._joint_names.add(joint_name)
         self._bodies.append(description)
+        if point_set is not None:
+            self._point_sets[name] = point_set
         return name
+
+    def add_point_set(self, point_set):
+        """Register the material points of a body or beam (a :class:`PointSet`, named after
+        it); the discretizations call this for their beams' sections."""
+        if not isinstance(point_set, PointSet):
+            raise field_error(ModelError, "point_set", point_set, "must be a softloco PointSet")
+        if point_set.name in self._point_sets:
+            raise field_error(ModelError, "point_set", point_set.name, "already has points")
+        self._point_sets[point_set.name] = point_set.check()
 
     @_transactional
     def add_beam(self, name, beam, parent=None, placement=None, discretization=None):
@@ -267,7 +289,18 @@ class ModelBuilder:
             frames={name: (index[body], placement) for name, (body, placement) in self._frames.items()},
             beams=dict(self._beams),
             modal_bodies={j: body.modal for j, body in enumerate(self._bodies) if body.modal},
+            point_sets=tuple(self._point_sets.values()),
         )
+
+
+def _declared_points(points, name):
+    """The checked PointSet of the declaration ``points`` of body ``name`` (None for none)."""
+    if points is None:
+        return None
+    if not callable(getattr(points, "point_set", None)):
+        raise field_error(ModelError, "points", points,
+                          f"must be an ElongatedBody, LiftingSurface or PointCloud (body {name!r})")
+    return points.point_set(name, name).check()
 
 
 def _check_inertia(inertia, name):

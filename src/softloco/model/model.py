@@ -3,6 +3,7 @@
 import numpy as np
 
 from softloco.errors import ModelError, field_error
+from softloco.model.points import compile_point_table
 
 _GRAVITY = 13  # index of gravity in Model.kernel_arrays
 
@@ -56,13 +57,18 @@ class Model:
         Named frames ``{name: (body index, (4, 4) placement in the body frame)}``.
     beams : dict
         ``{name: BeamLayout}`` of the discretized Cosserat beams (see :mod:`softloco.bodies`).
+    point_sets : dict
+        ``{name: CompiledPointSet}``: the material points of each body or beam that has some
+        (:mod:`softloco.model.points`), named after it.
+    point_table : PointTable
+        All material points in flat arrays (what the compiled point stage reads).
     """
 
     def __init__(self, *, body_names, joint_names_all, parent, joint_kind, joint_placement,
                  joint_basis, joint_offset, joint_dof, joint_stiffness, joint_damping,
                  body_inertia, body_com,
                  body_rotational_inertia, gravity, descriptions=(), frames=None,
-                 beams=None, modal_bodies=None):
+                 beams=None, modal_bodies=None, point_sets=()):
         self.body_names = tuple(body_names)
         self.nb = len(self.body_names)
         modal_bodies = dict(modal_bodies or {})
@@ -116,6 +122,8 @@ class Model:
             start = self.v_start[j] + joint_dof[j]
             self.joint_coordinates[start:start + body.count] = False
         self.multi_dof_bodies = tuple(int(j) for j in np.flatnonzero(joint_dof > 1))
+        self.point_table, self.point_sets = compile_point_table(
+            point_sets, self.body_index, self.modal_point_shapes.shape[3])
         for array in (*self.kernel_arrays, *(self.modal_arrays or ()), body_inertia):
             if isinstance(array, np.ndarray):
                 array.setflags(write=False)
@@ -177,6 +185,16 @@ class Model:
         if name not in self.beams:
             raise field_error(ModelError, "beam", name, f"not a beam of the model {list(self.beams)}")
         return self.beams[name]
+
+    def point_set(self, name, field="points"):
+        """The :class:`~softloco.model.points.CompiledPointSet` of the body or beam ``name``;
+        a ModelError naming ``field`` and the bodies that have points if it has none."""
+        if name not in self.point_sets:
+            raise field_error(ModelError, field, name,
+                              f"has no material points (bodies and beams with points: "
+                              f"{list(self.point_sets)}; declare a rigid body's with "
+                              "add_body(..., points=ElongatedBody(...)))")
+        return self.point_sets[name]
 
     def body_of_joint(self, name):
         """Index of the body that the joint called ``name`` attaches to its parent."""

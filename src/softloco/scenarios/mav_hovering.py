@@ -128,20 +128,23 @@ def _rotation_columns(s, n):
     return g
 
 
-def build_model(p, wing_model="ffa", segments=10):
+def build_model(p, wing_model="ffa", segments=10, torsion_modes=1):
     """The MAV as a :class:`~softloco.model.Model`: base ``body``, hubs ``right_hinge`` and
     ``left_hinge`` on the stroke joints ``right_stroke`` / ``left_stroke`` (about a0), and the
-    wings ``right_wing`` / ``left_wing`` clamped to the hubs, as floating-frame bodies with one
-    torsion mode (``wing_model='ffa'``, the paper's choice) or as geometrically exact chains of
-    ``segments`` twisting segments (``'gea'``)."""
+    wings ``right_wing`` / ``left_wing`` clamped to the hubs, as floating-frame bodies with
+    ``torsion_modes`` cantilever torsion modes (``wing_model='ffa'``; one is the paper's choice)
+    or as geometrically exact chains of ``segments`` twisting segments (``'gea'``)."""
     if wing_model not in ("ffa", "gea"):
         raise field_error(ModelError, "wing_model", wing_model, "must be 'ffa' or 'gea'")
     a, b, m0 = p.half_width, p.half_length, p.body_mass
     builder = ModelBuilder(gravity=(0.0, 0.0, -p.gravity))
     I_s = m0 * (a * a + b * b) / 5.0
     builder.add_base("body", RigidInertia(m0, rotational_inertia=np.diag([I_s, I_s, 2 * m0 * a * a / 5])))
-    # one smooth torsion mode: 6 Gauss points integrate its inertia terms to ~1e-10 (12 by default)
-    discretization = (FloatingFrame(CantileverModes(p.span, torsion=1), inertia_points=6)
+    # one smooth torsion mode: 6 Gauss points integrate its inertia terms to ~1e-10 (12 by
+    # default), 4 its loads; more modes oscillate faster along the span and need more points
+    modes = CantileverModes(p.span, torsion=torsion_modes)
+    discretization = (FloatingFrame(modes, inertia_points=6 * torsion_modes,
+                                    load_points=4 * torsion_modes)
                       if wing_model == "ffa"
                       else GeometricallyExact(segments=segments))
     # the hubs carry no physical mass: a gram's millionth keeps the inertia positive
@@ -273,14 +276,15 @@ def metrics(p, model, trajectory, stroke, twist):
 
 
 def run(parameters="calibrated", duration=None, cycles=10, wing_model="ffa", segments=10,
-        coefficients="paper", rotational=False, added_mass=False, tethered=False,
+        torsion_modes=1, coefficients="paper", rotational=False, added_mass=False, tethered=False,
         method="dopri5", rtol=1e-6, atol=1e-9, samples_per_cycle=40, output=None, progress=None,
         overwrite=False):
     """Simulate the hovering MAV; returns a :class:`MavRun`.
 
     ``parameters``: 'paper', 'calibrated' or a :class:`MavParameters`; ``duration`` (s) defaults
-    to ``cycles`` stroke periods (the paper shows 10, 0.4 s); ``wing_model`` 'ffa' or 'gea'
-    (``segments`` per wing); aerodynamic options as :class:`QuasiSteadyAerodynamics`;
+    to ``cycles`` stroke periods (the paper shows 10, 0.4 s); ``wing_model`` 'ffa'
+    (``torsion_modes`` per wing) or 'gea' (``segments`` per wing); aerodynamic options as
+    :class:`QuasiSteadyAerodynamics`;
     ``tethered`` holds the body still at its initial pose (a force-balance experiment); integrator
     options as :func:`softloco.simulate`; ``output`` an HDF5 result file (written even if the
     run diverges; ``overwrite`` as :func:`softloco.simulate`).
@@ -289,7 +293,7 @@ def run(parameters="calibrated", duration=None, cycles=10, wing_model="ffa", seg
     if not isinstance(p, MavParameters):
         raise field_error(ModelError, "parameters", parameters, "must be a name or MavParameters")
     duration = cycles * p.period if duration is None else float(duration)
-    model = build_model(p, wing_model, segments)
+    model = build_model(p, wing_model, segments, torsion_modes)
     samples = max(2, int(round(duration * p.frequency * samples_per_cycle)) + 1)
     state = initial_state(model, p)
     if tethered:
@@ -300,6 +304,7 @@ def run(parameters="calibrated", duration=None, cycles=10, wing_model="ffa", seg
                           fixed_base=tethered, progress=progress, output=output,
                           overwrite=overwrite)
     trajectory.metadata["scenario"] = {"name": "mav-hovering", "wing_model": wing_model,
+                                       "segments": segments, "torsion_modes": torsion_modes,
                                        "coefficients": coefficients, "rotational": rotational,
                                        "tethered": tethered,
                                        "added_mass": added_mass, "parameters": asdict(p)}

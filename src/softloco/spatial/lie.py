@@ -217,11 +217,10 @@ def _mm(a, b):
     return out
 
 
-@numba.njit(cache=True)
-def _so3_poly(w, c0, c1, c2):
-    """c0 I + c1 hat3(w) + c2 hat3(w)^2 (3, 3), using hat3(w)^2 = w w^T - |w|^2 I."""
+@numba.njit(cache=True, inline="always")
+def so3_poly_into(w, c0, c1, c2, out):
+    """out (3, 3) = c0 I + c1 hat3(w) + c2 hat3(w)^2, using hat3(w)^2 = w w^T - |w|^2 I."""
     y = w[0] * w[0] + w[1] * w[1] + w[2] * w[2]
-    out = np.empty((3, 3))
     for i in range(3):
         for j in range(3):
             out[i, j] = c2 * w[i] * w[j]
@@ -232,6 +231,13 @@ def _so3_poly(w, c0, c1, c2):
     out[1, 2] -= c1 * w[0]
     out[2, 0] -= c1 * w[1]
     out[2, 1] += c1 * w[0]
+
+
+@numba.njit(cache=True)
+def _so3_poly(w, c0, c1, c2):
+    """c0 I + c1 hat3(w) + c2 hat3(w)^2 (3, 3)."""
+    out = np.empty((3, 3))
+    so3_poly_into(w, c0, c1, c2, out)
     return out
 
 
@@ -420,6 +426,14 @@ def tangent_so3(w):
     return _so3_poly(w, 1.0, -B, C)
 
 
+@numba.njit(cache=True, inline="always")
+def so3_exp_tangent_into(w, R, T):
+    """R (3, 3) = exp_so3(w) and T (3, 3) = tangent_so3(w), without allocating."""
+    A, B, C = _coef_abc(w[0] * w[0] + w[1] * w[1] + w[2] * w[2])
+    so3_poly_into(w, 1.0, A, B, R)
+    so3_poly_into(w, 1.0, -B, C, T)
+
+
 @numba.njit(cache=True)
 def tangent_so3_rate(w, w_dot):
     """(d/dt tangent_so3(w(t))) @ w_dot (3,) along a curve with dw/dt = w_dot (3,).
@@ -429,6 +443,14 @@ def tangent_so3_rate(w, w_dot):
     """
     _check_vec(w, 3, "tangent_so3_rate: w must have shape (3,)")
     _check_vec(w_dot, 3, "tangent_so3_rate: w_dot must have shape (3,)")
+    out = np.empty(3)
+    tangent_so3_rate_into(w, w_dot, out)
+    return out
+
+
+@numba.njit(cache=True, inline="always")
+def tangent_so3_rate_into(w, w_dot, out):
+    """out (3,) = :func:`tangent_so3_rate` (w, w_dot), without allocating."""
     y = w[0] * w[0] + w[1] * w[1] + w[2] * w[2]
     y_dot = 2.0 * (w[0] * w_dot[0] + w[1] * w_dot[1] + w[2] * w_dot[2])
     _, _, C = _coef_abc(y)
@@ -438,8 +460,15 @@ def tangent_so3_rate(w, w_dot):
         t = math.sqrt(y)
         dB = (t * math.sin(t) - 2.0 * (1.0 - math.cos(t))) / (2.0 * y * y)
         dC = (t * (1.0 - math.cos(t)) - 3.0 * (t - math.sin(t))) / (2.0 * y * y * t)
-    cross = np.cross(w, w_dot)
-    return -dB * y_dot * cross + dC * y_dot * np.cross(w, cross) + C * np.cross(w_dot, cross)
+    c0 = w[1] * w_dot[2] - w[2] * w_dot[1]          # w x w_dot
+    c1 = w[2] * w_dot[0] - w[0] * w_dot[2]
+    c2 = w[0] * w_dot[1] - w[1] * w_dot[0]
+    out[0] = (-dB * y_dot * c0 + dC * y_dot * (w[1] * c2 - w[2] * c1)
+              + C * (w_dot[1] * c2 - w_dot[2] * c1))
+    out[1] = (-dB * y_dot * c1 + dC * y_dot * (w[2] * c0 - w[0] * c2)
+              + C * (w_dot[2] * c0 - w_dot[0] * c2))
+    out[2] = (-dB * y_dot * c2 + dC * y_dot * (w[0] * c1 - w[1] * c0)
+              + C * (w_dot[0] * c1 - w_dot[1] * c0))
 
 
 @numba.njit(cache=True)
