@@ -16,9 +16,15 @@ import softloco
 from softloco.bodies import Beam, EllipticSection, GeometricallyExact
 from softloco.bodies.gea import segment_inertia
 from softloco.errors import ModelError
-from softloco.loads import ElongatedBodyHydrodynamics, GriddedFlow, ResistiveDrag, UniformFlow
+from softloco.loads import (
+    ElongatedBodyHydrodynamics,
+    GriddedFlow,
+    QuasiSteadyAerodynamics,
+    ResistiveDrag,
+    UniformFlow,
+)
 from softloco.model import RigidInertia
-from softloco.model.points import ElongatedBody, PointCloud
+from softloco.model.points import ElongatedBody, LiftingSurface, PointCloud
 from softloco.scenarios import mav_hovering as mav
 
 RHO = 1000.0
@@ -107,6 +113,70 @@ def test_rigid_body_and_straight_beam_feel_the_same_load(make_load):
         assert np.abs(w_gea - w_rigid).max() <= 1e-13 * np.abs(w_gea).max()
         if a_gea is not None:
             assert np.abs(a_gea - a_rigid).max() <= 1e-13 * np.abs(a_gea).max()
+
+
+def _total(model, state, load):
+    """World wrench (6,) and added inertia (6, 6) of ``load`` on all bodies, about the origin."""
+    k = softloco.forward_kinematics(model, state)
+    wrench, added, _, _ = load.wrenches(0.2, model, k.body_pose, k.body_twist, state.q, state.dq)
+    return (world_wrench(model, state, wrench),
+            None if added is None else world_inertia(model, state, added))
+
+
+def _hub_with(add):
+    builder = softloco.ModelBuilder(gravity=(0.0, 0.0, 0.0))
+    builder.add_base("hub", RigidInertia(0.01, rotational_inertia=1e-5 * np.eye(3)))
+    add(builder)
+    return builder.build()
+
+
+def test_floating_frame_beam_at_rest_shape_feels_what_the_rigid_body_feels():
+    """A floating-frame beam with its modes at rest (r = dr = 0) and a rigid body with the same
+    sections (6 Gauss points over the length): the same hydrodynamic wrench and body added
+    inertia (the modal blocks come on top), measured ~1e-16 relative."""
+    from softloco.bodies import CantileverModes, FloatingFrame
+
+    modal = _hub_with(lambda b: b.add_beam("fish", beam(), parent="hub", discretization=
+                      FloatingFrame(CantileverModes(LENGTH, bending_n=2), load_points=6)))
+    rigid = _hub_with(lambda b: b.add_body(
+        "head", "hub", softloco.FixedJoint(), FIN,
+        points=ElongatedBody(LENGTH, SECTION, points=6)))
+    rng = np.random.default_rng(11)
+    for _ in range(3):
+        state = moving(modal, rng)
+        rigid_state = softloco.State(state.base_pose, state.base_twist, np.zeros(rigid.nq),
+                                     np.zeros(rigid.nv))
+        flow = UniformFlow((0.3, -0.1, 0.05))
+        w_modal, a_modal = _total(modal, state, ElongatedBodyHydrodynamics("fish", flow))
+        w_rigid, a_rigid = _total(rigid, rigid_state, ElongatedBodyHydrodynamics("head", flow))
+        assert np.abs(w_modal - w_rigid).max() <= 1e-13 * np.abs(w_rigid).max()
+        assert np.abs(a_modal - a_rigid).max() <= 1e-13 * np.abs(a_rigid).max()
+
+
+def test_rigid_plate_and_straight_wing_feel_the_same_aerodynamics():
+    """A rigid LiftingSurface (its chord declared with it) and a straight geometrically exact
+    wing of the same chord, with rotational lift, added mass and a wind: the same wrench and
+    added inertia (measured ~1e-16 relative)."""
+    span, chord, segments = 0.05, 0.02, 4
+    wing = Beam(span, EllipticSection(0.004, 0.0005), density=500.0,
+                stiffness=(1.0,) * 6, strains="torsion")
+    builder = softloco.ModelBuilder(gravity=(0.0, 0.0, 0.0))
+    builder.add_beam("wing", wing, discretization=GeometricallyExact(segments=segments))
+    gea = builder.build()
+    builder = softloco.ModelBuilder(gravity=(0.0, 0.0, 0.0))
+    builder.add_base("plate", segment_inertia(wing, 0.0, span, 8),
+                     points=LiftingSurface(span, chord, points=6, intervals=segments))
+    plate = builder.build()
+    options = dict(added_mass=True, rotational=True, wind=(0.5, -0.3, 0.2))
+    rng = np.random.default_rng(12)
+    for _ in range(3):
+        state = moving(gea, rng)
+        state = softloco.State(state.base_pose, 20.0 * state.base_twist, state.q, state.dq)
+        plate_state = softloco.State(state.base_pose, state.base_twist, np.zeros(0), np.zeros(0))
+        w_gea, a_gea = _total(gea, state, QuasiSteadyAerodynamics("wing", chord, **options))
+        w_plate, a_plate = _total(plate, plate_state, QuasiSteadyAerodynamics("plate", **options))
+        assert np.abs(w_gea - w_plate).max() <= 1e-13 * np.abs(w_gea).max()
+        assert np.abs(a_gea - a_plate).max() <= 1e-13 * np.abs(a_gea).max()
 
 
 def test_stiffer_beams_swim_like_the_rigid_body():

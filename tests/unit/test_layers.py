@@ -19,6 +19,10 @@ ALLOWED = {
     "dynamics/kinematics.py": {"errors", "spatial", "state", "dynamics"},
     "dynamics/modal.py": {"spatial"},
     "dynamics/mixed.py": {"errors", "state", "validation", "dynamics"},
+    "dynamics/points.py": {"spatial", "dynamics"},
+    "dynamics/external.py": {"errors"},
+    "dynamics/statics.py": {"errors", "spatial", "state", "validation", "dynamics"},
+    "model/points.py": {"errors", "validation"},
 }
 
 

@@ -39,9 +39,9 @@ from softloco.spatial.action import (
     ad_twist_into,
     coad_wrench_into,
     compose_into,
-    inertia_in_frame_into,
     matvec6_into,
     rigid_inertia_in_frame_into,
+    rotate_inertia_into,
     shift_inertia_add_into,
     shift_twist_into,
     shift_wrench_add_into,
@@ -279,10 +279,11 @@ def _move_to_body_origins(joint_dof, v_start, modal, poses, V, S, c, S_tip, c_ti
 
 @numba.njit(cache=True)
 def _add_world_inertias(poses, added_inertia, IA):
-    """IA[j] += Ad(g_j)^-T added_inertia[j] Ad(g_j)^-1 for every body (added mass, world frame)."""
+    """IA[j] += Ad(g_j)^-T added_inertia[j] Ad(g_j)^-1 for every body (added mass, world axes;
+    the frames g_j are rotations: quantities about each body's own origin)."""
     added = np.empty((6, 6))
     for j in range(poses.shape[0]):
-        inertia_in_frame_into(poses[j], added_inertia[j], added)
+        rotate_inertia_into(poses[j], added_inertia[j], added)
         for r in range(6):
             for col in range(6):
                 IA[j, r, col] += added[r, col]
@@ -386,7 +387,7 @@ def _modal_body_terms(modal, gravity, poses, V, q, dq, modal_force, added_modal,
         if added_modal.shape[0] > 0:
             Mc += added_modal[j, :ne, :6]
             m += added_modal[j, :ne, 6:6 + ne]
-        inertia_in_frame_into(poses[j], M, IA[j])
+        rotate_inertia_into(poses[j], M, IA[j])          # frames are rotations (about p_j)
         Ad_inv_transpose_wrench_into(poses[j], -F, pA[j])
         Mc_w[j, :ne] = Mc @ Ad_inv(poses[j])
         m_A[j, :ne, :ne] = m

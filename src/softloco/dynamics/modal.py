@@ -140,6 +140,7 @@ def modal_terms(scalars, inertia, shapes, ne, stiffness, damping, r, dr, eta, gr
     Ms_A = np.empty((6, 6))
     Ms_J = np.empty((6, ne))
     section = np.empty((6, 6))
+    rotated = np.empty((6, 6))
     frame_twist = np.empty(6)
     elastic_twist = np.empty(6)
     twist = np.empty(6)
@@ -177,7 +178,7 @@ def modal_terms(scalars, inertia, shapes, ne, stiffness, damping, r, dr, eta, gr
             for k in range(3):
                 total += Ms[i, k] * gravity[k]
             rhs[i] = w * total
-        inertia_in_frame_into(h, Ms, section)              # A^T Ms A
+        inertia_in_frame_into(h, Ms, section, rotated)     # A^T Ms A
         for i in range(6):
             for j in range(6):
                 M[i, j] += w * section[i, j]

@@ -56,9 +56,10 @@ class PointMotion(NamedTuple):
 
 
 def new_point_motion(table):
-    """A :class:`PointMotion` sized for the :class:`~softloco.model.points.PointTable`."""
+    """A :class:`PointMotion` sized for the :class:`~softloco.model.points.PointTable`, its
+    ``local`` poses those of the points at rest (constant for points fixed on a body)."""
     n, NE = table.body.shape[0], table.shapes.shape[3]
-    return PointMotion(np.zeros((n, 4, 4)), np.zeros((n, 4, 4)), np.zeros((n, 6)),
+    return PointMotion(np.zeros((n, 4, 4)), table.placement.copy(), np.zeros((n, 6)),
                        np.zeros((n, 6)), np.zeros((n, 6, NE)))
 
 
@@ -66,9 +67,11 @@ def new_point_motion(table):
 def point_kinematics(table, modal_index, body_poses, body_twists, q, dq, motion):
     """Fill ``motion`` (:class:`PointMotion`) from the bodies' poses (nb, 4, 4) (body to
     world), their twists (nb, 6) (body frames) and the coordinates q, dq (nv,); ``modal_index``
-    (nb, 4) is the model's (modes of body j: ``modal_index[j, 0]`` from ``modal_index[j, 1]``)."""
+    (nb, 4) is the model's (modes of body j: ``modal_index[j, 0]`` from ``modal_index[j, 1]``).
+    ``motion`` comes from :func:`new_point_motion`: the local poses of points fixed on a body
+    are set there once."""
     # the fields are read once: a NamedTuple field read in a loop costs a reference count
-    body, placement, abscissa, shapes = table.body, table.placement, table.abscissa, table.shapes
+    body, abscissa, shapes = table.body, table.abscissa, table.shapes
     pose, local, twist, bias, jacobian = (motion.pose, motion.local, motion.twist, motion.bias,
                                           motion.jacobian)
     frame_twist = np.empty(6)
@@ -79,8 +82,7 @@ def point_kinematics(table, modal_index, body_poses, body_twists, q, dq, motion)
         b = body[i]
         ne = modal_index[b, 0]
         if ne == 0:
-            local[i] = placement[i]
-            Ad_inv_twist_into(placement[i], body_twists[b], twist[i])
+            Ad_inv_twist_into(local[i], body_twists[b], twist[i])
         else:
             start = modal_index[b, 1]
             r, dr = q[start:start + ne], dq[start:start + ne]
@@ -112,25 +114,26 @@ def project_point_loads(table, modal_index, motion, density, added, moving_only,
     load = np.empty(6)
     body_load = np.empty(6)
     block = np.empty((6, 6))
+    rotated = np.empty((6, 6))
     MJ = np.empty(6)
     for i in range(body.shape[0]):
         b = body[i]
         w = weight[i]
-        M = added[i]
         local = local_all[i]
         ne = modal_index[b, 0]
         for r in range(6):
             total = density[i, r]
             if ne > 0:                     # the bias c is zero on rigid bodies and segments
                 for k in range(6):
-                    total -= M[r, k] * bias[i, k]
+                    total -= added[i, r, k] * bias[i, k]
             load[r] = w * total
         Ad_inv_transpose_wrench_into(local, load, body_load)
         for r in range(6):
             wrench[b, r] += body_load[r]
         if ne == 0 and moving_only:
             continue
-        inertia_in_frame_into(local, M, block)
+        M = added[i]
+        inertia_in_frame_into(local, M, block, rotated)
         for r in range(6):
             for k in range(6):
                 added_body[b, r, k] += w * block[r, k]

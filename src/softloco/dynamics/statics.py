@@ -11,10 +11,10 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg
 
+from softloco.dynamics.external import sum_loads
 from softloco.dynamics.kernels import mixed_dynamics_kernel, tree_kinematics
 from softloco.dynamics.mixed import NO_INERTIA, NO_MODAL_INERTIA, NO_WRENCH
 from softloco.errors import SingularInertiaError, SoftlocoError, StateError, field_error
-from softloco.loads.interface import sum_loads
 from softloco.spatial.action import Ad_inv_twist_into
 from softloco.state import State
 from softloco.validation import as_float_array, as_rigid_transform

@@ -1,4 +1,4 @@
-"""The loads interface, and the one function that sums loads for the dynamics.
+"""The loads interface; :func:`softloco.dynamics.external.sum_loads` sums the loads' outputs.
 
 A load is any object with
 
@@ -18,50 +18,15 @@ A load is any object with
     * ``added_modal_inertia`` (nb, NE, 6 + NE) or None: the modal blocks of an added inertia
       on floating-frame bodies (see :func:`softloco.mixed_dynamics`).
 
+``report(t, model, poses, body_twists, q, dq)`` (optional)
+    ``{name: array}`` recorded at every sample in ``Trajectory.load_reports``.
+
 The loads of :mod:`softloco.loads` are compiled point loads
 (:class:`softloco.loads.points.PointLoad`): ``simulate`` evaluates them inside its compiled
 step loop and calls none of these methods there; any other object with this interface is a
 Python load, called once per evaluation (the slow path, about 40 us per call more).
-
-``report(t, model, poses, body_twists, q, dq)`` (optional)
-    ``{name: array}`` recorded at every sample in ``Trajectory.load_reports``.
 """
 
-import numpy as np
+from softloco.dynamics.external import sum_loads
 
-from softloco.errors import StateError, field_error
-
-
-def _checked(array, shape, field, load):
-    array = np.asarray(array, dtype=float)
-    if array.shape != shape:
-        raise field_error(StateError, f"{field} of load {type(load).__name__}", array.shape,
-                          f"must have shape {shape}")
-    return array
-
-
-def sum_loads(loads, t, model, poses, body_twists, q, dq):
-    """Sum of the loads' outputs: external wrench (nb, 6) or None, added inertia (nb, 6, 6) or
-    None, generalized force (nv,) (zeros without any), added modal inertia (nb, NE, 6 + NE) or
-    None."""
-    nb = model.nb
-    NE = model.modal_point_shapes.shape[3]
-    wrench, added, force, modal = None, None, np.zeros(model.nv), None
-    for load in loads:
-        out = load.wrenches(t, model, poses, body_twists, q, dq)
-        if not isinstance(out, tuple | list) or len(out) not in (2, 3, 4):
-            raise field_error(StateError, f"wrenches() of load {type(load).__name__}", out,
-                              "must return a tuple of 2 to 4 items (arrays or None)")
-        w, a = out[0], out[1]
-        if w is not None:
-            w = _checked(w, (nb, 6), "external_wrench", load)
-            wrench = w if wrench is None else wrench + w
-        if a is not None:
-            a = _checked(a, (nb, 6, 6), "added_inertia", load)
-            added = a if added is None else added + a
-        if len(out) >= 3 and out[2] is not None:
-            force += _checked(out[2], (model.nv,), "generalized_force", load)
-        if len(out) == 4 and out[3] is not None:
-            m = _checked(out[3], (nb, NE, 6 + NE), "added_modal_inertia", load)
-            modal = m if modal is None else modal + m
-    return wrench, added, force, modal
+__all__ = ["sum_loads"]

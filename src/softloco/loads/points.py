@@ -154,8 +154,7 @@ def _project_static_added(model, table):
     fixed on rigid bodies and beam segments, integrated once onto their bodies (body frames)."""
     points = model.point_table
     NE = points.shapes.shape[3]
-    motion = new_point_motion(points)
-    motion.local[:] = points.placement
+    motion = new_point_motion(points)                 # at rest: the local poses of the points
     scratch = new_point_scratch(points.body.shape[0])
     for load in range(table.kind.shape[0]):
         first, n = table.first[load], table.count[load]

@@ -9,7 +9,6 @@ Outputs must not alias inputs.
 """
 
 import numba
-import numpy as np
 
 
 @numba.njit(cache=True, inline="always")
@@ -129,23 +128,41 @@ def rigid_inertia_in_frame_into(g, mass, com, rotational_inertia, out):
             out[3 + b, a] = out[a, 3 + b]
 
 
-@numba.njit(cache=True)
-def inertia_in_frame_into(g, inertia, out):
+@numba.njit(cache=True, inline="always")
+def _rotated_block(R, inertia, r0, c0, a, b):
+    """(R S R^T)[a, b] for the 3x3 block S of sym(inertia) at rows r0, columns c0."""
+    total = 0.0
+    for k in range(3):
+        row = 0.0
+        for m in range(3):
+            row += 0.5 * (inertia[r0 + k, c0 + m] + inertia[c0 + m, r0 + k]) * R[b, m]
+        total += R[a, k] * row
+    return total
+
+
+@numba.njit(cache=True, inline="always")
+def rotate_inertia_into(g, inertia, out):
+    """out (6, 6) = diag(R, R) sym(inertia) diag(R, R)^T, R the rotation of the pose g (its
+    translation is not used): an inertia given in the axes of g, in the reference axes, about
+    the same point. Exactly symmetric (one triangle of each diagonal block, mirrored)."""
+    for a in range(3):
+        for b in range(3):
+            out[a, 3 + b] = out[3 + b, a] = _rotated_block(g, inertia, 0, 3, a, b)
+            if b >= a:
+                out[a, b] = out[b, a] = _rotated_block(g, inertia, 0, 0, a, b)
+                out[3 + a, 3 + b] = out[3 + b, 3 + a] = _rotated_block(g, inertia, 3, 3, a, b)
+
+
+@numba.njit(cache=True, inline="always")
+def inertia_in_frame_into(g, inertia, out, rotated):
     """out (6, 6) = Ad(g)^-T @ sym(inertia) @ Ad(g)^-1 for an inertia (6, 6) given in the frame
-    of g: the symmetric part of the result, exactly symmetric (inertias are symmetric; rounding
-    would leave a skew part that the articulated-body reduction amplifies, docs/design.md)."""
-    unit = np.zeros(6)
-    column = np.empty(6)
-    momentum = np.empty(6)
-    moved = np.empty(6)
-    for k in range(6):
-        unit[k] = 1.0
-        Ad_inv_twist_into(g, unit, column)
-        unit[k] = 0.0
-        matvec6_into(inertia, column, momentum)
-        Ad_inv_transpose_wrench_into(g, momentum, moved)
-        out[:, k] = moved
-    symmetrize(out, 6)
+    of g: rotated into the reference axes (:func:`rotate_inertia_into`, into the (6, 6) scratch
+    ``rotated``), then moved from the origin of g to the reference origin
+    (:func:`shift_inertia_add_into`). Exactly symmetric (inertias are symmetric; rounding would
+    leave a skew part that the articulated-body reduction amplifies, docs/design.md)."""
+    rotate_inertia_into(g, inertia, rotated)
+    out[:, :] = 0.0
+    shift_inertia_add_into(rotated, g[:3, 3], out)
 
 
 @numba.njit(cache=True, inline="always")
