@@ -10,7 +10,7 @@ from softloco.dynamics.kernels import tree_kinematics
 from softloco.dynamics.kinematics import forward_kinematics, invariants
 from softloco.dynamics.modal import section_motion
 from softloco.errors import ModelError, field_error
-from softloco.spatial.lie import exp_se3
+from softloco.spatial.lie import exp_se3, inverse_se3
 
 
 @dataclass(frozen=True)
@@ -50,7 +50,7 @@ def beam_shape_series(model, trajectory, beam, X=None, relative=False):
                                 trajectory.base_twist[i], trajectory.q[i], trajectory.dq[i])[0]
         out[i] = sections.frames(poses, trajectory.q[i])
         if relative:
-            out[i] = np.linalg.inv(sections.root(poses)) @ out[i]
+            out[i] = inverse_se3(sections.root(poses)) @ out[i]
     return sections.X, out
 
 

@@ -33,19 +33,23 @@ class Kinematics:
     spatial_twist: np.ndarray
 
 
-def _kinematics_arrays(model, state):
-    check_state_for(model, state)
-    return tree_kinematics(*model.kinematics_arrays, state.base_pose, state.base_twist, state.q,
-                           state.dq)[:4]
-
-
 def forward_kinematics(model, state):
     """Poses and twists of every body of ``model`` in ``state``; returns :class:`Kinematics`."""
-    poses, V, _, _ = _kinematics_arrays(model, state)
-    twists = np.empty((model.nb, 6))
-    for j in range(model.nb):
+    check_state_for(model, state)
+    return Kinematics(*body_motion(model.kinematics_arrays, state.base_pose, state.base_twist,
+                                   state.q, state.dq))
+
+
+@numba.njit(cache=True)
+def body_motion(kinematics_arrays, base_pose, base_twist, q, dq):
+    """Poses (nb, 4, 4), body-frame twists (nb, 6) and spatial twists (nb, 6, world frame) of
+    every body, from ``model.kinematics_arrays`` and a state's arrays (not checked: the caller
+    holds a valid state)."""
+    poses, V = tree_kinematics(*kinematics_arrays, base_pose, base_twist, q, dq)[:2]
+    twists = np.empty((poses.shape[0], 6))
+    for j in range(poses.shape[0]):
         Ad_inv_twist_into(poses[j], V[j], twists[j])
-    return Kinematics(poses, twists, V)
+    return poses, twists, V
 
 
 @numba.njit(cache=True)

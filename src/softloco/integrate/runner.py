@@ -10,7 +10,7 @@ import time
 
 import numpy as np
 
-from softloco.dynamics.kinematics import forward_kinematics
+from softloco.dynamics.kinematics import body_motion
 from softloco.dynamics.points import new_point_motion
 from softloco.errors import (
     FlowDomainError,
@@ -292,11 +292,12 @@ class _Run:
             self.reported = i + 1
 
     def _report(self, i, reporting):
-        state = self.state(i)
-        kinematics = forward_kinematics(self.model, state)
+        r = self.records                 # a sample of the run: a valid state, not checked again
+        poses, twists, _ = body_motion(self.model.kinematics_arrays, self.samples.pose[i],
+                                       self.samples.y[i, 6:12], r.q[i], r.dq[i])
         for load in reporting:
-            values = load.report(self.samples.times[i], self.model, kinematics.body_pose,
-                                 kinematics.body_twist, state.q, state.dq)
+            values = load.report(self.samples.times[i], self.model, poses, twists, r.q[i],
+                                 r.dq[i])
             for name, value in values.items():
                 self.reports.setdefault(name, []).append(np.asarray(value, dtype=float))
 

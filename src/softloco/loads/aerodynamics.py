@@ -304,24 +304,27 @@ class QuasiSteadyAerodynamics(PointLoad):
         """Per wing: force, root wrench, lift, drag, blade-lift and blade-drag sums, power (see
         the module text); summed under ``name`` with several wings."""
         motion, scratch, _, _, _, _ = self.evaluate(t, model, poses, body_twists, q, dq)
-        weight = model.point_table.weight
+        table = model.point_table
+        weight, info = table.weight, scratch.info
         values = {}
         total = np.zeros(3)
         total_power = 0.0
         for name in self.wings:
             points = model.point_set(name)
             first, count = points.first, points.count
-            s = slice(first, first + count)
-            root = (poses[model.point_table.body[first]] @ model.point_table.placement[first]
-                    @ _translation(-points.points.abscissa[0]))
+            # the root section (X = 0) of the line: back along the first point's axis
+            local = table.placement[first]
+            root = local[:3, 3] - points.points.abscissa[0] * local[:3, 0]
+            body = poses[table.body[first]]
             force, moment, power = resultant(motion, scratch.density, weight, first, count,
-                                             root[:3, 3])
+                                             body[:3, :3] @ root + body[:3, 3])
             values[f"{name}.force"] = force.copy()
             values[f"{name}.wrench"] = np.concatenate((force, moment))
             values[f"{name}.lift"] = np.array(force @ self.vertical)
             values[f"{name}.drag"] = np.array(-force @ self.forward)
-            values[f"{name}.blade_lift"] = np.array(weight[s] @ scratch.info[s, 1])
-            values[f"{name}.blade_drag"] = np.array(weight[s] @ scratch.info[s, 2])
+            span = slice(first, first + count)
+            values[f"{name}.blade_lift"] = np.array(weight[span] @ info[span, 1])
+            values[f"{name}.blade_drag"] = np.array(weight[span] @ info[span, 2])
             values[f"{name}.power"] = np.array(power)
             total += force
             total_power += power
@@ -335,10 +338,3 @@ class QuasiSteadyAerodynamics(PointLoad):
     def __repr__(self):
         return (f"QuasiSteadyAerodynamics(wing={self.wings}, coefficients={self.coefficients!r}, "
                 f"rotational={self.rotational}, added_mass={self.added_mass})")
-
-
-def _translation(x):
-    """(4, 4) translation by x (m) along the x axis."""
-    g = np.eye(4)
-    g[0, 3] = x
-    return g

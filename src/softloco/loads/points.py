@@ -296,23 +296,31 @@ class PointLoad:
 
     def _compiled(self, model):
         """``(LoadTable, rows)`` of this load alone on ``model``, built once per model."""
+        entry = self._entry(model)
+        return entry[1], entry[2]
+
+    def _entry(self, model):
+        """``(model, LoadTable, rows, motion, scratch)`` of this load on ``model`` (built once
+        per model; the model is kept, so its id stays unique)."""
         cache = self.__dict__.setdefault("_tables", {})
         entry = cache.get(id(model))
         if entry is None or entry[0] is not model:
             rows = self.rows(model)
-            entry = (model, load_table(model, rows), rows)   # the model is kept: its id stays unique
+            points = model.point_table
+            entry = (model, load_table(model, rows), rows, new_point_motion(points),
+                     new_point_scratch(points.body.shape[0]))
             cache[id(model)] = entry
-        return entry[1], entry[2]
+        return entry
 
     def evaluate(self, t, model, poses, body_twists, q, dq):
         """This load alone at one state: ``(motion, scratch, wrench, added, force, modal)``:
         the points' :class:`PointMotion`, the :class:`PointScratch` (per-point densities), and
-        the projections (see :func:`evaluate_point_loads`)."""
-        table, rows = self._compiled(model)
+        the projections (see :func:`evaluate_point_loads`). ``motion`` and ``scratch`` are the
+        load's work arrays for this model: the next evaluation overwrites them (copy what must
+        be kept)."""
+        _, table, rows, motion, scratch = self._entry(model)
         points = model.point_table
         NE = points.shapes.shape[3]
-        motion = new_point_motion(points)
-        scratch = new_point_scratch(points.body.shape[0])
         out = (np.zeros((model.nb, 6)), np.zeros((model.nb, 6, 6)), np.zeros(model.nv),
                np.zeros((model.nb, NE, 6 + NE)))
         t = float(t)
