@@ -182,6 +182,15 @@ def motion_at(model, state):
     return kin, motion
 
 
+def random_motion(name, seed):
+    """The model ``MODELS[name]``, a generator seeded with ``seed``, a random state of it and
+    the points' PointMotion there."""
+    model = MODELS[name]()
+    rng = np.random.default_rng(seed)
+    state = random_state(rng, model)
+    return model, rng, state, motion_at(model, state)[1]
+
+
 def moved(state, t):
     """The state after a time t along its velocity with zero accelerations: constant body-frame
     base twist (g0 exp(t eta0^)), q + t dq, constant dq."""
@@ -366,10 +375,7 @@ def test_projection_by_virtual_power(name):
     """sum_b W_b . eta_b + Q . dq = sum_i w_i (F_i - M_i c_i) . eta_i for virtual velocities
     (eta_0, dq) at the configuration, c_i the bias of the actual state: first without added
     inertia (M = 0), then with a random one (the velocity part enters the wrenches)."""
-    model = MODELS[name]()
-    rng = np.random.default_rng(5)
-    state = random_state(rng, model)
-    _, motion = motion_at(model, state)
+    model, rng, state, motion = random_motion(name, 5)
     table = model.point_table
     npts = table.body.size
     density = rng.normal(size=(npts, 6))
@@ -415,10 +421,7 @@ def block_energy(model, body_twist, dq, added_body, added_modal):
 def test_added_inertia_blocks_by_kinetic_energy(name):
     """sum_i w_i eta_i^T M_i eta_i is the quadratic form of the projected blocks, for random
     velocities at one configuration (random symmetric positive M_i, zero densities)."""
-    model = MODELS[name]()
-    rng = np.random.default_rng(8)
-    state = random_state(rng, model)
-    _, motion = motion_at(model, state)
+    model, rng, state, motion = random_motion(name, 8)
     table = model.point_table
     npts = table.body.size
     added = random_spd(rng, npts)

@@ -40,7 +40,7 @@ def forward_kinematics(model, state):
                                    state.q, state.dq))
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def body_motion(kinematics_arrays, base_pose, base_twist, q, dq):
     """Poses (nb, 4, 4), body-frame twists (nb, 6) and spatial twists (nb, 6, world frame) of
     every body, from ``model.kinematics_arrays`` and a state's arrays (not checked: the caller

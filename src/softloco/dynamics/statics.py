@@ -12,10 +12,10 @@ import numpy as np
 import scipy.linalg
 
 from softloco.dynamics.external import sum_loads
-from softloco.dynamics.kernels import mixed_dynamics_kernel, tree_kinematics
+from softloco.dynamics.kernels import mixed_dynamics_kernel
+from softloco.dynamics.kinematics import body_motion
 from softloco.dynamics.mixed import NO_INERTIA, NO_MODAL_INERTIA, NO_WRENCH
 from softloco.errors import SingularInertiaError, SoftlocoError, StateError, field_error
-from softloco.spatial.action import Ad_inv_twist_into
 from softloco.state import State
 from softloco.validation import as_float_array, as_rigid_transform
 
@@ -25,10 +25,7 @@ def _load_wrench(model, t, base_pose, q, dq, loads):
     and added modal inertias (empty arrays and zeros without any)."""
     if not loads:
         return NO_WRENCH, NO_INERTIA, np.zeros(model.nv), NO_MODAL_INERTIA
-    poses, V = tree_kinematics(*model.kinematics_arrays, base_pose, np.zeros(6), q, dq)[:2]
-    twists = np.empty((model.nb, 6))
-    for j in range(model.nb):
-        Ad_inv_twist_into(poses[j], V[j], twists[j])
+    poses, twists, _ = body_motion(model.kinematics_arrays, base_pose, np.zeros(6), q, dq)
     wrench, added, force, modal = sum_loads(loads, t, model, poses, twists, q, dq)
     return (NO_WRENCH if wrench is None else wrench, NO_INERTIA if added is None else added,
             force, NO_MODAL_INERTIA if modal is None else modal)

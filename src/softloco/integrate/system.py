@@ -36,8 +36,8 @@ from typing import NamedTuple
 import numba
 import numpy as np
 
-from softloco.dynamics.kernels import mixed_dynamics_kernel, tree_kinematics
-from softloco.dynamics.kinematics import system_invariants
+from softloco.dynamics.kernels import mixed_dynamics_kernel
+from softloco.dynamics.kinematics import body_motion, system_invariants
 from softloco.errors import StateError, field_error
 from softloco.integrate.laws import (
     apply_motions,
@@ -47,7 +47,7 @@ from softloco.integrate.laws import (
 )
 from softloco.loads.interface import sum_loads
 from softloco.loads.points import evaluate_point_loads
-from softloco.spatial.action import Ad_inv_twist_into, compose_into
+from softloco.spatial.action import compose_into
 from softloco.spatial.lie import exp_se3, tangent_se3_inv
 
 #: offset of the joint coordinates in the state vector
@@ -162,12 +162,6 @@ def _call_python_forces(t, poses, twists, base_pose, base_twist, q, dq):
     return wrench, added, extra, modal
 
 
-@numba.njit(cache=True, inline="always")
-def tree_motion(kinematics, base_pose, base_twist, q, dq):
-    """Poses (nb, 4, 4) and spatial twists (nb, 6, world frame) of every body."""
-    return tree_kinematics(*kinematics, base_pose, base_twist, q, dq)[:2]
-
-
 @numba.njit(cache=True)
 def joint_inputs(system, t, q, dq):
     """Joint state with imposed coordinates from their laws, imposed accelerations, torques."""
@@ -181,14 +175,6 @@ def joint_inputs(system, t, q, dq):
     tau = np.zeros(system.nv)
     torque_law_values(laws, values, q_eff, dq_eff, tau)
     return q_eff, dq_eff, ddq_imposed, tau
-
-
-@numba.njit(cache=True, inline="always")
-def _body_twists(poses, V):
-    twists = np.empty_like(V)
-    for j in range(V.shape[0]):
-        Ad_inv_twist_into(poses[j], V[j], twists[j])
-    return twists
 
 
 @numba.njit(cache=True, inline="always")
@@ -206,8 +192,7 @@ def _loads(system, t, base_pose, base_twist, q, dq, tau):
     point_loads = system.point_loads.kind.shape[0] > 0
     if not system.python_forces and not point_loads:
         return np.zeros((0, 6)), np.zeros((0, 6, 6)), np.zeros((0, 0, 0))
-    poses, V = tree_motion(system.kinematics, base_pose, base_twist, q, dq)
-    twists = _body_twists(poses, V)
+    poses, twists, _ = body_motion(system.kinematics, base_pose, base_twist, q, dq)
     nb, NE = poses.shape[0], system.points.shapes.shape[3]
     wrench = np.zeros((nb, 6))
     added = np.zeros((nb, 6, 6))

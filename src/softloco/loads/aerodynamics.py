@@ -109,6 +109,7 @@ from softloco.loads.points import (
     point_set_of,
     resultant,
 )
+from softloco.spatial.action import shift_inertia_add_into
 from softloco.validation import as_flag, as_float_array, as_number, as_unit_vector
 
 COEFFICIENTS = ("paper", "dickinson")
@@ -270,10 +271,9 @@ class QuasiSteadyAerodynamics(PointLoad):
         M = np.zeros((6, 6))
         M[:3, :3] = mass * np.outer(n, n)
         M[3, 3] = pitch
-        p = 0.5 * c * self.chord_direction
-        T = np.eye(6)
-        T[:3, 3:] = -np.array([[0.0, -p[2], p[1]], [p[2], 0.0, -p[0]], [-p[1], p[0], 0.0]])
-        return T.T @ M @ T
+        out = np.zeros((6, 6))
+        shift_inertia_add_into(M, 0.5 * c * self.chord_direction, out)
+        return out
 
     def describe(self):
         return repr(self)

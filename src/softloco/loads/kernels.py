@@ -10,12 +10,14 @@ import math
 
 import numba
 
+from softloco.spatial.action import coad_wrench_into, matvec6_into
+
 PAPER, DICKINSON = 0, 1
 _DEGREE = math.pi / 180.0
 
 
-#: rows of the (WORK_ROWS, 3) work array the per-point functions take (no allocation inside)
-WORK_ROWS = 10
+#: rows of the (WORK_ROWS, 3) work array of :func:`aerodynamic_density` (no allocation inside)
+WORK_ROWS = 3
 
 
 @numba.njit(cache=True, inline="always")
@@ -27,19 +29,12 @@ def _to_section(pose, i, x, y, z):
 
 
 @numba.njit(cache=True, inline="always")
-def _to_world(pose, i, x, y, z):
-    """R (x, y, z) for the rotation of ``pose[i]``, as three numbers."""
-    return (pose[i, 0, 0] * x + pose[i, 0, 1] * y + pose[i, 0, 2] * z,
-            pose[i, 1, 0] * x + pose[i, 1, 1] * y + pose[i, 1, 2] * z,
-            pose[i, 2, 0] * x + pose[i, 2, 1] * y + pose[i, 2, 2] * z)
-
-
-@numba.njit(cache=True, inline="always")
-def _gradient_times(gradient, i, x, y, z):
-    """G (x, y, z) for the flow gradient at point i, as three numbers."""
-    return (gradient[i, 0, 0] * x + gradient[i, 0, 1] * y + gradient[i, 0, 2] * z,
-            gradient[i, 1, 0] * x + gradient[i, 1, 1] * y + gradient[i, 1, 2] * z,
-            gradient[i, 2, 0] * x + gradient[i, 2, 1] * y + gradient[i, 2, 2] * z)
+def _times(matrix, i, x, y, z):
+    """matrix[i][:3, :3] (x, y, z) as three numbers: a point's rotation R (of ``pose[i]``, to
+    world axes) or its flow gradient G (``gradient[i]``) applied to a vector."""
+    return (matrix[i, 0, 0] * x + matrix[i, 0, 1] * y + matrix[i, 0, 2] * z,
+            matrix[i, 1, 0] * x + matrix[i, 1, 1] * y + matrix[i, 1, 2] * z,
+            matrix[i, 2, 0] * x + matrix[i, 2, 1] * y + matrix[i, 2, 2] * z)
 
 
 @numba.njit(cache=True, inline="always")
@@ -61,14 +56,14 @@ def hydrodynamic_density(i, row, pose, twist, coef, velocity, gradient, rate, gr
     P2, P3 = m2 * Vr2, m3 * Vr3
     Pi1 = I1 * w1
     # the fluid acceleration minus gravity, G R V and G R P, back in the section axes
-    Gv0, Gv1, Gv2 = _gradient_times(gradient, i, u0, u1, u2)
+    Gv0, Gv1, Gv2 = _times(gradient, i, u0, u1, u2)
     gl0, gl1, gl2 = _to_section(pose, i, Gv0 + rate[i, 0] - gravity[0],
                                 Gv1 + rate[i, 1] - gravity[1], Gv2 + rate[i, 2] - gravity[2])
-    x0, x1, x2 = _to_world(pose, i, V1, V2, V3)
-    x0, x1, x2 = _gradient_times(gradient, i, x0, x1, x2)
+    x0, x1, x2 = _times(pose, i, V1, V2, V3)
+    x0, x1, x2 = _times(gradient, i, x0, x1, x2)
     GlV0, GlV1, GlV2 = _to_section(pose, i, x0, x1, x2)
-    x0, x1, x2 = _to_world(pose, i, 0.0, P2, P3)
-    x0, x1, x2 = _gradient_times(gradient, i, x0, x1, x2)
+    x0, x1, x2 = _times(pose, i, 0.0, P2, P3)
+    x0, x1, x2 = _times(gradient, i, x0, x1, x2)
     GlP0, GlP1, GlP2 = _to_section(pose, i, x0, x1, x2)
     # q = Omega x V_f - R^T d_t v_f - G_l V   (d V_r / dt = V_dot + q)
     q2 = w3 * Vf0 - w1 * Vf2 - at1 - GlV1
@@ -122,14 +117,12 @@ def drag_density(i, row, pose, twist, coef, velocity, out):
 def wrench_density(i, row, pose, coef, world, out):
     """A given wrench density ``coef[row, :6]`` in the frame of point i: as is (a follower
     load), or rotated from world axes (``world``: a dead load), ``R^T f``, ``R^T m``."""
-    for a in range(3):
-        if world:
-            out[a] = (pose[i, 0, a] * coef[row, 0] + pose[i, 1, a] * coef[row, 1]
-                      + pose[i, 2, a] * coef[row, 2])
-            out[3 + a] = (pose[i, 0, a] * coef[row, 3] + pose[i, 1, a] * coef[row, 4]
-                          + pose[i, 2, a] * coef[row, 5])
-        else:
-            out[a], out[3 + a] = coef[row, a], coef[row, 3 + a]
+    if world:
+        out[0], out[1], out[2] = _to_section(pose, i, coef[row, 0], coef[row, 1], coef[row, 2])
+        out[3], out[4], out[5] = _to_section(pose, i, coef[row, 3], coef[row, 4], coef[row, 5])
+    else:
+        for a in range(6):
+            out[a] = coef[row, a]
 
 
 @numba.njit(cache=True)
@@ -179,7 +172,8 @@ def blade(c, d, n, V, W, wind, rho, kind, c_rot, out):
 
 
 @numba.njit(cache=True, inline="always")
-def aerodynamic_density(i, row, pose, twist, coef, scalars, velocity, added, work, out, info):
+def aerodynamic_density(i, row, pose, twist, coef, scalars, velocity, added, work, vectors, out,
+                        info):
     """Blade-element density (eqs. 40-42) at wing section i, its frame about the section
     origin (the leading edge): the circulatory force of :func:`blade` and, when
     ``scalars[3]`` is set, the velocity part of the added-mass force
@@ -187,44 +181,30 @@ def aerodynamic_density(i, row, pose, twist, coef, scalars, velocity, added, wor
     ``coef[row, 0]`` the chord (m); ``scalars`` = (rho, coefficients code, C_rot, added mass,
     d_n, d_a, n_n, n_a): air density, the chord direction d and plate normal n (section axes,
     no e1 component); ``velocity`` (np, 3) the wind, world; ``added`` (rows, 6, 6) the added
-    inertia densities (this section's at ``row``); ``pose``, ``twist``, ``work`` as
-    :func:`hydrodynamic_density`. ``info`` (np, 4) gets at row i (angle of attack (rad), lift,
-    drag per unit span (N/m))."""
-    d, n, wind_s, spin = work[0], work[1], work[2], work[3]
-    V, W = work[7], work[8]
+    inertia densities (this section's at ``row``); ``pose``, ``twist`` as
+    :func:`hydrodynamic_density`; ``work`` (WORK_ROWS, 3) and ``vectors`` (3, 6) scratch.
+    ``info`` (np, 4) gets at row i (angle of attack (rad), lift, drag per unit span (N/m))."""
+    d, n, wind_s = work[0], work[1], work[2]
+    relative, momentum, load = vectors[0], vectors[1], vectors[2]
     d[0], d[1], d[2] = 0.0, scalars[4], scalars[5]
     n[0], n[1], n[2] = 0.0, scalars[6], scalars[7]
-    for a in range(3):
-        wind_s[a] = (pose[i, 0, a] * velocity[i, 0] + pose[i, 1, a] * velocity[i, 1]
-                     + pose[i, 2, a] * velocity[i, 2])
-        V[a], W[a] = twist[i, a], twist[i, 3 + a]
-    beta, lift, drag = blade(coef[row, 0], d, n, V, W, wind_s, scalars[0], int(scalars[1]),
-                             scalars[2], out)
+    wind_s[0], wind_s[1], wind_s[2] = _to_section(pose, i, velocity[i, 0], velocity[i, 1],
+                                                  velocity[i, 2])
+    for a in range(6):
+        relative[a] = twist[i, a]
+    beta, lift, drag = blade(coef[row, 0], d, n, relative[:3], relative[3:], wind_s, scalars[0],
+                             int(scalars[1]), scalars[2], out)
     info[i, 0], info[i, 1], info[i, 2] = beta, lift, drag
     if scalars[3] == 0.0:
         return
-    V0, V1, V2 = V[0] - wind_s[0], V[1] - wind_s[1], V[2] - wind_s[2]
-    W0, W1, W2 = W[0], W[1], W[2]
-    P, L = work[4], work[5]                  # [P; L] = M eta_r
-    for a in range(3):
-        P[a] = (added[row, a, 0] * V0 + added[row, a, 1] * V1 + added[row, a, 2] * V2
-                + added[row, a, 3] * W0 + added[row, a, 4] * W1 + added[row, a, 5] * W2)
-        L[a] = (added[row, 3 + a, 0] * V0 + added[row, 3 + a, 1] * V1 + added[row, 3 + a, 2] * V2
-                + added[row, 3 + a, 3] * W0 + added[row, 3 + a, 4] * W1 + added[row, 3 + a, 5] * W2)
-    spin[0] = W1 * wind_s[2] - W2 * wind_s[1]
-    spin[1] = W2 * wind_s[0] - W0 * wind_s[2]
-    spin[2] = W0 * wind_s[1] - W1 * wind_s[0]
-    # ad*(eta_r) [P; L] = [-W x P; -V_r x P - W x L]
-    load = work[6]
-    load[0] = -(W1 * P[2] - W2 * P[1])
-    load[1] = -(W2 * P[0] - W0 * P[2])
-    load[2] = -(W0 * P[1] - W1 * P[0])
-    for a in range(3):
-        out[a] += load[a] - (added[row, a, 0] * spin[0] + added[row, a, 1] * spin[1]
-                             + added[row, a, 2] * spin[2])
-    load[0] = -(V1 * P[2] - V2 * P[1]) - (W1 * L[2] - W2 * L[1])
-    load[1] = -(V2 * P[0] - V0 * P[2]) - (W2 * L[0] - W0 * L[2])
-    load[2] = -(V0 * P[1] - V1 * P[0]) - (W0 * L[1] - W1 * L[0])
-    for a in range(3):
-        out[3 + a] += load[a] - (added[row, 3 + a, 0] * spin[0] + added[row, 3 + a, 1] * spin[1]
-                                 + added[row, 3 + a, 2] * spin[2])
+    for a in range(3):                       # eta_r = eta - (R^T w, 0)
+        relative[a] -= wind_s[a]
+    matvec6_into(added[row], relative, momentum)           # [P; L] = M eta_r
+    coad_wrench_into(relative, momentum, load)             # ad*(eta_r) [P; L]
+    W0, W1, W2 = relative[3], relative[4], relative[5]
+    spin0 = W1 * wind_s[2] - W2 * wind_s[1]                 # W x R^T w
+    spin1 = W2 * wind_s[0] - W0 * wind_s[2]
+    spin2 = W0 * wind_s[1] - W1 * wind_s[0]
+    for a in range(6):
+        out[a] += load[a] - (added[row, a, 0] * spin0 + added[row, a, 1] * spin1
+                             + added[row, a, 2] * spin2)

@@ -136,34 +136,33 @@ def load_table(model, rows):
 
     ints = [np.array(values, dtype=np.int64)
             for values in (kind, first, count, end, flow, start, moving)]
-    table = LoadTable(
+    return LoadTable(
         *ints,
         np.array([entry.scalars for entry in rows], dtype=float).reshape(
             len(rows), SCALAR_COLUMNS),
         stacked([entry.coef for entry in rows], (COEF_COLUMNS,)),
         stacked([entry.added for entry in rows], (6, 6)),
-        np.zeros((model.nb, 6, 6)),
+        static_added_inertia(model, rows),
         flow_table(flows) if flows else empty_flow_table(),
     )
-    _project_static_added(model, table)
-    return table
 
 
-def _project_static_added(model, table):
-    """Fill ``table.static_added`` (nb, 6, 6): the loads' added inertia densities at the points
-    fixed on rigid bodies and beam segments, integrated once onto their bodies (body frames)."""
+def static_added_inertia(model, rows):
+    """(nb, 6, 6): the added inertia densities of ``rows`` (LoadRows) at the points fixed on
+    rigid bodies and beam segments, integrated once onto their bodies (body frames)."""
     points = model.point_table
     NE = points.shapes.shape[3]
     motion = new_point_motion(points)                 # at rest: the local poses of the points
     scratch = new_point_scratch(points.body.shape[0])
-    for load in range(table.kind.shape[0]):
-        first, n = table.first[load], table.count[load]
-        scratch.added[first:first + n] += table.added[table.row[load]:table.row[load] + n]
-    fixed = model.modal_index[points.body, 0] == 0
-    scratch.added[~fixed] = 0.0
+    for entry in rows:
+        first, n = entry.points.first, entry.points.count
+        scratch.added[first:first + n] += entry.added[:n]
+    scratch.added[model.modal_index[points.body, 0] > 0] = 0.0
+    added = np.zeros((model.nb, 6, 6))
     project_point_loads(points, model.modal_index, motion, scratch.density, scratch.added, False,
-                        np.zeros((model.nb, 6)), table.static_added, np.zeros(model.nv),
+                        np.zeros((model.nb, 6)), added, np.zeros(model.nv),
                         np.zeros((model.nb, NE, 6 + NE)))
+    return added
 
 
 class PointScratch(NamedTuple):
@@ -228,6 +227,7 @@ def point_load_densities(loads, motion, t, gravity, scratch):
     added_density[:] = 0.0
     out = np.empty(6)
     work = np.empty((WORK_ROWS, 3))
+    vectors = np.empty((3, 6))
     buoyancy = np.empty(3)
     for load in range(loads.kind.shape[0]):
         kind, first, count, end = (loads.kind[load], loads.first[load], loads.count[load],
@@ -257,7 +257,7 @@ def point_load_densities(loads, motion, t, gravity, scratch):
                 if k == count:
                     continue
                 aerodynamic_density(i, c, pose, twist, coef, scalars, velocity, added, work,
-                                    out, info)
+                                    vectors, out, info)
             for a in range(6):
                 density[i, a] += out[a]
             if moving[load]:            # fixed points: in LoadTable.static_added once for all
@@ -273,6 +273,15 @@ def evaluate_point_loads(loads, points, modal_index, gravity, t, body_poses, bod
     (nb, 6), ``added_body`` (nb, 6, 6), the modal ``force`` (nv,) and ``added_modal``
     (nb, NE, 6 + NE) of :func:`~softloco.dynamics.points.project_point_loads`."""
     point_kinematics(points, modal_index, body_poses, body_twists, q, dq, motion)
+    loads_onto_bodies(loads, points, modal_index, gravity, t, motion, scratch, wrench,
+                      added_body, force, added_modal)
+
+
+@numba.njit(cache=True)
+def loads_onto_bodies(loads, points, modal_index, gravity, t, motion, scratch, wrench,
+                      added_body, force, added_modal):
+    """The loads' densities at points moving as ``motion``, projected onto the bodies and
+    modes (outputs as :func:`evaluate_point_loads`), the static added inertia included."""
     point_load_densities(loads, motion, t, gravity, scratch)
     project_point_loads(points, modal_index, motion, scratch.density, scratch.added, True,
                         wrench, added_body, force, added_modal)
@@ -327,22 +336,16 @@ class PointLoad:
         state = tuple(np.ascontiguousarray(array, dtype=float)
                       for array in (poses, body_twists, q, dq))
         gravity = np.asarray(model.gravity, dtype=float)
+        point_kinematics(points, model.modal_index, *state, motion)
+        for entry, first, count, end, flow in zip(rows, table.first, table.count, table.end,
+                                                   table.flow, strict=True):
+            if flow == FLOW_GIVEN:
+                _python_flow_into(entry, motion, first, count + (end >= 0), t, scratch)
         try:
-            if not np.any(table.flow == FLOW_GIVEN):      # all compiled: one call
-                evaluate_point_loads(table, points, model.modal_index, gravity, t, *state,
-                                     motion, scratch, *out)
-                return (motion, scratch, *out)
-            point_kinematics(points, model.modal_index, *state, motion)
-            for entry, first, count, end, flow in zip(rows, table.first, table.count, table.end,
-                                                       table.flow, strict=True):
-                if flow == FLOW_GIVEN:
-                    _python_flow_into(entry, motion, first, count + (end >= 0), t, scratch)
-            point_load_densities(table, motion, t, gravity, scratch)
+            loads_onto_bodies(table, points, model.modal_index, gravity, t, motion, scratch,
+                              *out)
         except FlowDomainError as error:
             raise flow_domain_error(error, rows) from None
-        project_point_loads(points, model.modal_index, motion, scratch.density, scratch.added,
-                            True, *out)
-        out[1][...] += table.static_added
         return (motion, scratch, *out)
 
     def wrenches(self, t, model, poses, body_twists, q, dq):
@@ -352,9 +355,7 @@ class PointLoad:
         no modal body."""
         table, _ = self._compiled(model)
         _, _, wrench, added, force, modal = self.evaluate(t, model, poses, body_twists, q, dq)
-        inertia = bool(table.added.any())
-        on_modes = any(np.any(model.modal_index[model.point_table.body[first:first + count], 0])
-                       for first, count in zip(table.first, table.count, strict=True))
+        inertia, on_modes = bool(table.added.any()), bool(table.moving.any())
         return (wrench, added if inertia else None, force if on_modes else None,
                 modal if inertia and on_modes else None)
 
@@ -379,9 +380,10 @@ def compile_point_loads(model, loads):
     :class:`LoadRows` (for :func:`flow_domain_error`)."""
     rows, python = [], []
     for load in loads:
-        if isinstance(load, PointLoad) and all(
-                entry.flow is None or compilable(entry.flow) for entry in load._compiled(model)[1]):
-            rows.extend(load._compiled(model)[1])
+        own = load._compiled(model)[1] if isinstance(load, PointLoad) else None
+        if own is not None and all(entry.flow is None or compilable(entry.flow)
+                                   for entry in own):
+            rows.extend(own)
         else:
             python.append(load)
     return load_table(model, rows), tuple(python), tuple(rows)
@@ -440,7 +442,7 @@ def point_set_of(model, name, field, kinds=("rigid", "beam", "modal")):
 def rest_definiteness(model, rows, field, value, what):
     """Refuse rows whose constant added inertia makes a rigid body or beam segment's inertia
     indefinite (ModelError naming ``field`` = ``value``; ``what`` says why)."""
-    added = load_table(model, rows).static_added
+    added = static_added_inertia(model, rows)
     for j in range(model.nb):
         if model.modal_index[j, 0] > 0 or not added[j].any():
             continue

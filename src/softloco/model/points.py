@@ -23,7 +23,7 @@ The compiled form is :class:`PointTable` (``Model.point_table``); ``Model.point_
 each set's name (the body's or the beam's) to its :class:`PointSet`.
 """
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import NamedTuple
 
 import numpy as np
@@ -113,8 +113,7 @@ class LiftingSurface:
 
     def point_set(self, name, body):
         line = ElongatedBody(self.span, None, self.frame, self.points, self.intervals)
-        points = line.point_set(name, body)
-        return PointSet(**{**points.__dict__, "chord": self.chord})
+        return replace(line.point_set(name, body), chord=self.chord)
 
 
 @dataclass(frozen=True)
