@@ -5,12 +5,15 @@ softloco's ``ExponentialJoint`` on the three rotations, as in 3-D beam strain jo
 Pinocchio's ``JointModelSpherical``), on a free-flyer base with random placements and inertias,
 each size times, in the same run and after warm-up (Numba compilation):
 
-* ``pin``: ``pin.aba(model, data, q, v, tau)`` (Pinocchio's default LOCAL convention);
-* ``softloco``: the public ``softloco.forward_dynamics(model, state, joint_torque=tau)``,
-  i.e. input checks, the result dataclass and the compiled kernel;
-* ``kernel``: ``softloco.dynamics.kernels.acceleration_kernel(...)`` alone (the accelerations
-  of ``mixed_dynamics_kernel`` as one array), called with arrays prepared once, as an integrator
-  calls it.
+* ``pin``: ``pin.aba(model, data, q, v, tau)`` (Pinocchio's default LOCAL convention, its
+  ``Data`` made once);
+* ``softloco``: the public ``softloco.forward_dynamics(model, state, joint_torque=tau)``
+  without a workspace: input checks, the compiled kernel, the outputs copied for the caller;
+* ``workspace``: the same call with ``workspace=softloco.Workspace(model)`` made once (results
+  as views into it, nothing allocated), the counterpart of Pinocchio's ``Data``;
+* ``kernel``: ``mixed_dynamics_kernel(..., full_outputs=False)``: the passes the integrators'
+  evaluation runs (``softloco.integrate.system.evaluate``, laws and loads aside), with the
+  arrays prepared once.
 
 Each time is the best over ``--repeat`` ``timeit`` rounds of a loop long enough to last about
 ``--min-time`` seconds, divided by the loop length; the three calls are interleaved round by
@@ -35,8 +38,8 @@ import timeit
 import numpy as np
 
 import softloco
-import softloco.dynamics.mixed as mixed_module
-from softloco.dynamics.kernels import acceleration_kernel, mixed_dynamics_kernel
+from softloco.dynamics.kernels import mixed_dynamics_kernel
+from softloco.dynamics.mixed import NO_INERTIA, NO_MODAL_INERTIA, NO_WRENCH
 from softloco.spatial.lie import exp_so3, tangent_so3, tangent_so3_rate
 
 try:
@@ -151,26 +154,12 @@ def pin_joint_acceleration(state, ddq, joint="revolute"):
                            for x, y, z in zip(r, dr, ddr, strict=True)])
 
 
-def kernel_arguments(model, state, tau):
-    """The arrays ``softloco.forward_dynamics`` hands to ``mixed_dynamics_kernel``, recorded from
-    one public call, so the kernel is timed on exactly the inputs the public call prepares (and
-    the benchmark follows any change of the kernel's argument list)."""
-    captured = []
-    original = mixed_module.mixed_dynamics_kernel
-
-    def recorder(*args):
-        captured.append(args)
-        return original(*args)
-
-    mixed_module.mixed_dynamics_kernel = recorder
-    try:
-        softloco.forward_dynamics(model, state, joint_torque=tau)
-    finally:
-        mixed_module.mixed_dynamics_kernel = original
-    if len(captured) != 1 or original is not mixed_dynamics_kernel:
-        raise SystemExit("softloco.forward_dynamics no longer calls softloco.dynamics.kernels."
-                         "mixed_dynamics_kernel once: update the benchmark")
-    return captured[0]
+def kernel_arguments(model, workspace, state, tau):
+    """The arguments of ``mixed_dynamics_kernel`` for forward dynamics with accelerations only,
+    as the integrators' evaluation passes them."""
+    return (model.data, workspace.data, state.base_pose, state.base_twist, state.q, state.dq,
+            workspace.free, workspace.zero_coordinates, tau, False, workspace.zero_twist,
+            NO_WRENCH, NO_INERTIA, NO_MODAL_INERTIA, False)
 
 
 def best_times(functions, repeat, min_time):
@@ -219,21 +208,28 @@ def run_case(n, topology, repeat, min_time, joint="revolute"):
     state, tau = random_inputs(model, rng)
     if joint == "spherical":       # zero joint torques: the same in both codes' coordinates
         tau = np.zeros(model.nv)
-    args = kernel_arguments(model, state, tau)
+    ws = softloco.Workspace(model)
+    kernel_ws = softloco.Workspace(model)
+    args = kernel_arguments(model, kernel_ws, state, tau)
 
     def public():
         return softloco.forward_dynamics(model, state, joint_torque=tau)
 
+    def with_workspace():
+        return softloco.forward_dynamics(model, state, joint_torque=tau, workspace=ws)
+
     def kernel():
-        return acceleration_kernel(*args)
+        mixed_dynamics_kernel(*args)
 
     result = public()                          # warm-up (compilation on the very first call)
-    kernel_result = kernel()
+    with_workspace()
+    kernel()
     row = {"n": n, "topology": topology, "joint": joint}
-    # the kernel called directly returns exactly what the public call wraps
-    if not (np.array_equal(kernel_result[:6], result.base_acceleration)
-            and np.array_equal(kernel_result[6:], result.joint_acceleration)):
-        raise SystemExit(f"kernel and forward_dynamics disagree ({topology}, {n} bodies)")
+    # the three softloco paths compute exactly the same accelerations
+    for other in (ws.result, kernel_ws.result):
+        if not (np.array_equal(other.base_acceleration, result.base_acceleration)
+                and np.array_equal(other.joint_acceleration, result.joint_acceleration)):
+            raise SystemExit(f"softloco's paths disagree ({topology}, {n} bodies)")
     if pm is not None:
         data = pm.createData()
         q, v = pin_configuration(state, joint)
@@ -258,7 +254,7 @@ def run_case(n, topology, repeat, min_time, joint="revolute"):
         functions = {"pin": lambda: pin.aba(pm, data, q, v, tau_pin)}
     else:
         functions = {}
-    functions.update(softloco=public, kernel=kernel)
+    functions.update(softloco=public, workspace=with_workspace, kernel=kernel)
     row.update(best_times(functions, repeat, min_time))
     return row
 
@@ -274,16 +270,18 @@ def slope(rows, key, n_min=50):
 def print_table(rows):
     has_pin = all("pin" in r for r in rows)
     header = (f"{'bodies':>6} {'joint':>9} {'topology':>9} {'pin us':>9} {'softloco us':>12} "
-              f"{'ratio':>6} {'kernel us':>10} {'ratio':>6} {'rel err':>8}")
+              f"{'ratio':>6} {'workspace us':>13} {'ratio':>6} {'kernel us':>10} {'ratio':>6} "
+              f"{'rel err':>8}")
     print(header)
     print("-" * len(header))
     for r in rows:
         pin_us = f"{r['pin'] * 1e6:9.2f}" if has_pin else f"{'n/a':>9}"
         ratio = f"{r['softloco'] / r['pin']:6.2f}" if has_pin else f"{'n/a':>6}"
+        wratio = f"{r['workspace'] / r['pin']:6.2f}" if has_pin else f"{'n/a':>6}"
         kratio = f"{r['kernel'] / r['pin']:6.2f}" if has_pin else f"{'n/a':>6}"
         err = f"{max(r['err_base'], r['err_joint']):8.1e}" if has_pin else f"{'n/a':>8}"
         print(f"{r['n']:6d} {r['joint']:>9} {r['topology']:>9} {pin_us} {r['softloco'] * 1e6:12.2f} {ratio} "
-              f"{r['kernel'] * 1e6:10.2f} {kratio} {err}")
+              f"{r['workspace'] * 1e6:13.2f} {wratio} {r['kernel'] * 1e6:10.2f} {kratio} {err}")
     wrong = [r for r in rows if "err_pin_aba" in r]
     if wrong:
         print("\nPinocchio's aba on spherical trees, relative error against its own dense solve "
@@ -295,18 +293,24 @@ def print_table(rows):
     groups = sorted({(r["joint"], r["topology"]) for r in rows})
     for joint, topology in groups:
         sub = [r for r in rows if r["topology"] == topology and r["joint"] == joint]
-        parts = [f"{key} {slope(sub, key):.3f}" for key in ("pin", "softloco", "kernel")
+        parts = [f"{key} {slope(sub, key):.3f}" for key in ("pin", "softloco", "workspace", "kernel")
                  if has_pin or key != "pin"]
         print(f"  {joint:>9} {topology:>9}: " + ", ".join(parts))
     if has_pin:
         big = [r for r in rows if r["n"] >= 50]
-        worst = max((r["softloco"] / r["pin"] for r in big), default=float("nan"))
-        worst_kernel = max((r["kernel"] / r["pin"] for r in big), default=float("nan"))
+        small = [r for r in rows if r["n"] < 50]
+
+        def worst(key, subset):
+            return max((r[key] / r["pin"] for r in subset), default=float("nan"))
+
         worst_slope = max(slope([r for r in rows if (r["joint"], r["topology"]) == g], k)
-                          for g in groups for k in ("softloco", "kernel"))
+                          for g in groups for k in ("softloco", "workspace", "kernel"))
         print()
-        print(f"targets (n >= 50): ratio <= 1.0 -> worst public {worst:.2f}, worst kernel "
-              f"{worst_kernel:.2f}; slope <= 1.1 -> worst {worst_slope:.3f}")
+        print(f"targets: public call with a workspace <= 1.0 from 50 bodies -> worst "
+              f"{worst('workspace', big):.2f}, <= 1.5 below -> worst "
+              f"{worst('workspace', small):.2f}; evaluation path <= 0.9 from 50 bodies -> worst "
+              f"{worst('kernel', big):.2f}; without a workspace, worst {worst('softloco', big):.2f}"
+              f"; slope <= 1.1 -> worst {worst_slope:.3f}")
 
 
 def main(argv=None):

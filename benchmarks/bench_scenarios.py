@@ -30,7 +30,7 @@ import timeit
 import numpy as np
 
 import softloco
-from softloco.dynamics.kernels import mixed_dynamics_kernel, tree_kinematics
+from softloco.dynamics.kernels import dynamics_passes, kinematics_pass
 from softloco.dynamics.points import new_point_motion, point_kinematics, project_point_loads
 from softloco.loads.flows import flow_into
 from softloco.loads.points import (
@@ -67,6 +67,7 @@ def evaluation_split(model, loads, state, t):
     table, _, _ = compile_point_loads(model, loads)
     points = model.point_table
     motion, scratch = new_point_motion(points), new_point_scratch(points.body.shape[0])
+    workspace = softloco.Workspace(model)
     kinematics = softloco.forward_kinematics(model, state)
     poses, twists = kinematics.body_pose, kinematics.body_twist
     NE = points.shapes.shape[3]
@@ -76,7 +77,7 @@ def evaluation_split(model, loads, state, t):
     positions = np.ascontiguousarray(poses[points.body, :3, 3])
     given = table._replace(flow=np.full_like(table.flow, FLOW_GIVEN))   # the flow left out
     stages = {
-        "tree kinematics": lambda: tree_kinematics(*model.kinematics_arrays, state.base_pose,
+        "tree kinematics": lambda: kinematics_pass(model.data, workspace.data, state.base_pose,
                                                    state.base_twist, state.q, state.dq),
         "point kinematics": lambda: point_kinematics(points, model.modal_index, poses, twists,
                                                      state.q, state.dq, motion),
@@ -87,10 +88,10 @@ def evaluation_split(model, loads, state, t):
         "projection": lambda: project_point_loads(points, model.modal_index, motion,
                                                   scratch.density, scratch.added, True, wrench,
                                                   added, force, modal),
-        "dynamics kernel": lambda: mixed_dynamics_kernel(
-            *model.kernel_arrays, state.base_pose, state.base_twist, state.q, state.dq,
-            np.zeros(model.nv, dtype=np.bool_), np.zeros(model.nv), force, False, np.zeros(6),
-            wrench, added, modal),
+        "dynamics passes": lambda: dynamics_passes(
+            model.data, workspace.data, state.q, state.dq, workspace.free,
+            workspace.zero_coordinates, force, False, workspace.zero_twist, wrench, added, modal,
+            False),
     }
     times = {name: 1e6 * _best(stage) for name, stage in stages.items()}
     print("  split of one evaluation (us): " + ", ".join(

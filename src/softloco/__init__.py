@@ -11,6 +11,7 @@ from softloco.dynamics import (
     DynamicsResult,
     Invariants,
     Kinematics,
+    Workspace,
     center_of_mass,
     forward_dynamics,
     forward_kinematics,
@@ -51,4 +52,4 @@ __all__ = [
     "mixed_dynamics", "potential_energy", "spatial_momentum", "translation",
 ]
 __all__ += ["DivergenceError", "OutputError", "Trajectory", "laws", "load_result", "simulate"]
-__all__ += ["ElongatedBody", "LiftingSurface", "PointCloud"]
+__all__ += ["ElongatedBody", "LiftingSurface", "PointCloud", "Workspace"]

@@ -21,7 +21,8 @@ ALLOWED = {
     "dynamics/mixed.py": {"errors", "state", "validation", "dynamics"},
     "dynamics/points.py": {"spatial", "dynamics"},
     "dynamics/external.py": {"errors"},
-    "dynamics/statics.py": {"errors", "spatial", "state", "validation", "dynamics"},
+    "dynamics/statics.py": {"errors", "model", "spatial", "state", "validation", "dynamics"},
+    "dynamics/workspace.py": {"errors", "model"},
     "model/points.py": {"errors", "validation"},
 }
 

@@ -6,9 +6,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from softloco.bodies.beam import STRAIGHT
-from softloco.dynamics.kernels import tree_kinematics
-from softloco.dynamics.kinematics import forward_kinematics, invariants
+from softloco.dynamics.kinematics import body_motion, forward_kinematics, invariants
 from softloco.dynamics.modal import section_motion
+from softloco.dynamics.workspace import Workspace
 from softloco.errors import ModelError, field_error
 from softloco.spatial.lie import exp_se3, inverse_se3
 
@@ -45,9 +45,10 @@ def beam_shape_series(model, trajectory, beam, X=None, relative=False):
     modal shapes evaluated once for the whole series."""
     sections = _Sections(model, beam, X)
     out = np.empty((len(trajectory), sections.X.size, 4, 4))
+    workspace = Workspace(model)
     for i in range(len(trajectory)):
-        poses = tree_kinematics(*model.kinematics_arrays, trajectory.base_pose[i],
-                                trajectory.base_twist[i], trajectory.q[i], trajectory.dq[i])[0]
+        poses = body_motion(model.data, workspace.data, trajectory.base_pose[i],
+                            trajectory.base_twist[i], trajectory.q[i], trajectory.dq[i])[0]
         out[i] = sections.frames(poses, trajectory.q[i])
         if relative:
             out[i] = inverse_se3(sections.root(poses)) @ out[i]

@@ -16,9 +16,10 @@ from softloco.dynamics.mixed import (
     inverse_dynamics,
     mixed_dynamics,
 )
+from softloco.dynamics.workspace import Workspace
 
 __all__ = [
     "DynamicsResult", "Invariants", "Kinematics", "center_of_mass", "forward_dynamics",
     "forward_kinematics", "invariants", "inverse_dynamics", "kinetic_energy", "mixed_dynamics",
-    "potential_energy", "spatial_momentum",
+    "potential_energy", "spatial_momentum", "Workspace",
 ]

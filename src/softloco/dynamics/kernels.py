@@ -1,17 +1,31 @@
-"""Compiled kernels of the mixed Newton-Euler algorithm (the paper's Appendix 3) on rigid trees.
+"""Compiled kernels of the mixed Newton-Euler algorithm (the paper's Appendix 3) on trees of
+rigid and modal bodies, as named passes over a model's :class:`~softloco.model.data.ModelData`
+and a :class:`~softloco.dynamics.workspace.WorkspaceData`:
 
-The three recursions are written in world axes: every twist, wrench and inertia of body j is
-expressed with world axes about the body's own origin p_j (the base at the world origin). This
-is the algorithm of the paper's body-frame form (eqs. 51-73, with Ad_{g_j,i} moving quantities
-between neighbours); world axes only change where the change of frame happens. The paper's
-``M_i^+ += Ad^T Upsilon Ad`` (eq. 62) becomes a translation of the child's quantities over the
-arm p_j - p_i, and each body inertia is rotated to world axes once, in the first recursion.
-Every inertia is kept exactly symmetric, and quantities about each body's origin rather than a
-common one keep slender bodies' digits (docs/design.md has the measurements).
+1. :func:`kinematics_pass`         eqs. 51, 52, 55 (and 18-20 at modal bodies' tips): poses,
+                                   twists, motion subspaces, velocity-product accelerations;
+2. :func:`body_terms_pass`         eq. 53 (eq. 17 for modal bodies): each body's inertia and
+                                   bias wrench, gravity and the external loads included;
+3. :func:`articulated_pass`        eqs. 56-68: articulated inertias, leaf to root, imposed
+                                   joints kept, free joints condensed, modes condensed;
+4. :func:`base_acceleration_pass`  eq. 22: the locomotion acceleration of the reference body;
+5. :func:`acceleration_pass`       eqs. 69-73: accelerations root to leaf, computed joint
+                                   accelerations and torques, interbody wrenches.
+
+:func:`mixed_dynamics_kernel` runs them in order. The passes read and write the workspace's
+named arrays only: nothing is allocated, and a pass needs only what the earlier ones wrote.
+
+Every twist, wrench and inertia of body j is expressed with world axes about the body's own
+origin p_j, with the base's translation removed (the dynamics is invariant under a
+translation of the world, and quantities such as m p p^T about a distant origin lose digits).
+This is the algorithm of the paper's body-frame form with ``Ad_{g_j,i}`` split into a rotation,
+applied once per body, and a translation over the short arm p_j - p_i between neighbours:
+``M_i^+ += Ad^T Upsilon Ad`` (eq. 62) becomes a shift of the child's quantities. Every inertia
+is kept exactly symmetric (docs/design.md has the measurements).
 
 Symbols (world axes, about the body origin p_j, unless said otherwise)
 ----------------------------------------------------------------------
-R_j            rotation of g_j; ``frames[j]`` is g_j with its translation set to zero
+R_j            rotation of g_j
 V_j (6,)       twist, = Ad(R_j) eta_j with eta_j the body twist [v; w]
 S_j (6, d)     joint motion subspace, = Ad(R_j) S_local (stored as d rows of S (nv, 6))
 c_j (6,)       velocity-product acceleration nu_j of eq. 55
@@ -19,22 +33,18 @@ IA_j (6, 6)    articulated inertia M_j^+ (eqs. 56-65)
 pA_j (6,)      articulated bias wrench, = -F_j^+ of the paper
 f_j (6,)       wrench the parent exerts on body j through joint j (the paper's F_j)
 
-Small products are scalar loops with preallocated outputs: a BLAS call or an allocation costs
+Small products are scalar loops over preallocated arrays: a BLAS call or an allocation costs
 more than the arithmetic on 6-vectors.
 """
 
 import math
 
 import numba
-import numpy as np
 
-from softloco.dynamics.modal import modal_terms, modal_tip_motions
+from softloco.dynamics.modal import modal_terms, modal_tip_motions_into
 from softloco.errors import SingularInertiaError
 from softloco.model.joints import JOINT_EXPONENTIAL, JOINT_PRISMATIC, JOINT_REVOLUTE
 from softloco.spatial.action import (
-    Ad_inv_transpose_wrench_into,
-    Ad_inv_twist_into,
-    Ad_transpose_wrench_into,
     Ad_twist_into,
     ad_twist_into,
     coad_wrench_into,
@@ -47,7 +57,12 @@ from softloco.spatial.action import (
     shift_wrench_add_into,
     symmetrize,
 )
-from softloco.spatial.lie import Ad_inv, exp_se3_into, tangent_se3_into, tangent_se3_rate_into
+from softloco.spatial.lie import (
+    exp_se3_with_into,
+    exponential_coefficients,
+    tangent_se3_columns_into,
+    tangent_se3_rate_blocks_into,
+)
 
 
 @numba.njit(cache=True, inline="always")
@@ -57,47 +72,60 @@ def _copy_pose(source, out):
             out[r, col] = source[r, col]
 
 
+@numba.njit(cache=True, inline="always")
+def _rotate_twist_into(g, x, out):
+    """out = Ad(R) x, R the rotation of the pose g (its translation not used): a twist or
+    wrench (6,) from the axes of g into the reference axes, about the same point."""
+    for r in range(3):
+        out[r] = g[r, 0] * x[0] + g[r, 1] * x[1] + g[r, 2] * x[2]
+        out[3 + r] = g[r, 0] * x[3] + g[r, 1] * x[4] + g[r, 2] * x[5]
+
+
+@numba.njit(cache=True, inline="always")
+def _unrotate_twist_into(g, x, out):
+    """out = Ad(R)^-1 x = Ad(R)^T x (R as in :func:`_rotate_twist_into`)."""
+    for r in range(3):
+        out[r] = g[0, r] * x[0] + g[1, r] * x[1] + g[2, r] * x[2]
+        out[3 + r] = g[0, r] * x[3] + g[1, r] * x[4] + g[2, r] * x[5]
+
+
+@numba.njit(cache=True, inline="always")
+def _arm_into(poses, j, i, arm):
+    """arm (3,) = p_j - p_i, from body i's origin to body j's."""
+    for r in range(3):
+        arm[r] = poses[j, r, 3] - poses[i, r, 3]
+
+
 @numba.njit(cache=True)
-def exponential_joint_motions(joint_kind, joint_placement, joint_basis, joint_offset, joint_dof,
-                              v_start, q, dq):
-    """Relative poses, motion subspaces and ``dS/dt dq`` of every exponential joint.
+def exponential_joint_motions(model, ws, q, dq):
+    """Relative poses ``exp_g``, body-frame motion subspaces ``exp_S`` and ``exp_nu = dS/dt dq``
+    of every exponential joint (rows of other joints untouched).
 
     ``g = placement @ exp((offset + B q)^)``, ``S_local = T(offset + B q) B`` and
-    ``nu_local = dT/dt B dq`` (T the right tangent operator of SE(3)); rows of other joints are
-    left unset. T is applied to vectors (four actions of ad for each column of B, nine for
-    ``nu_local``) instead of being formed as a 6x6 matrix with its derivative: no allocation
-    per joint, about ten times fewer operations. Computed in a pass of its own so that the
-    revolute and prismatic paths of the hot loop stay free of temporaries. Returns (nb, 4, 4),
-    (nb, 6, 6), (nb, 6) arrays, empty when the tree has no exponential joint.
+    ``nu_local = dT/dt B dq`` (T the right tangent operator of SE(3)), T and dT/dt in 3x3
+    blocks applied to B's columns (:func:`~softloco.spatial.lie.tangent_se3_columns_into`),
+    every coefficient from one evaluation of the sines and cosine per joint.
     """
-    nb = joint_kind.shape[0]
-    rows = 0                     # no allocation for trees without exponential joints
-    for j in range(1, nb):
-        if joint_kind[j] == JOINT_EXPONENTIAL:
-            rows = nb
-            break
-    g_rel = np.empty((rows, 4, 4))
-    S_local = np.empty((rows, 6, 6))
-    nu_local = np.empty((rows, 6))
-    psi, psi_dot, exp_psi, work = np.empty(6), np.empty(6), np.empty((4, 4)), np.empty((7, 6))
-    for j in range(1, rows):
+    joint_kind, joint_dof, v_start = model.joint_kind, model.joint_dof, model.v_start
+    psi, psi_dot, exp_psi = ws.psi, ws.psi_dot, ws.exp_psi
+    exp_g, exp_S, exp_nu = ws.exp_g, ws.exp_S, ws.exp_nu
+    basis, offset, placement = model.joint_basis, model.joint_offset, model.joint_placement
+    for j in range(1, joint_kind.shape[0]):
         if joint_kind[j] != JOINT_EXPONENTIAL:
             continue
         d, s = joint_dof[j], v_start[j]
-        B = joint_basis[j]
+        B = basis[j]
         for r in range(6):
-            psi[r], psi_dot[r] = joint_offset[j, r], 0.0
+            psi[r], psi_dot[r] = offset[j, r], 0.0
             for k in range(d):
                 psi[r] += B[r, k] * q[s + k]
                 psi_dot[r] += B[r, k] * dq[s + k]
-        exp_se3_into(psi, exp_psi)
-        compose_into(joint_placement[j], exp_psi, g_rel[j])
-        for k in range(d):                  # columns T(psi) B_k, by actions on vectors
-            tangent_se3_into(psi, B[:, k], S_local[j, :, k], work)
-        tangent_se3_rate_into(psi, psi_dot, nu_local[j], work)
-    return g_rel, S_local, nu_local
-
-
+        # one evaluation of the trigonometric coefficients serves the pose, T and dT/dt
+        abc, a, b = exponential_coefficients(psi[3] * psi[3] + psi[4] * psi[4] + psi[5] * psi[5])
+        exp_se3_with_into(psi, abc, exp_psi)
+        compose_into(placement[j], exp_psi, exp_g[j])
+        tangent_se3_columns_into(psi, a, B, d, exp_S[j])          # T(psi) B, 3x3 blocks
+        tangent_se3_rate_blocks_into(psi, psi_dot, a, b, exp_nu[j])
 @numba.njit(cache=True, inline="always")
 def joint_motion_into(kind, placement, basis, q, g_rel, S_local, nu_local):
     """Relative pose, motion subspace and velocity-product acceleration of a fixed, revolute or
@@ -148,59 +176,69 @@ def joint_motion_into(kind, placement, basis, q, g_rel, S_local, nu_local):
         S_local[r, 0] = basis[r, 0]
 
 
+@numba.njit(cache=True, inline="always")
+def _tip_section(model, ws, j, dq):
+    """Tip section of the modal body j (eqs. 18-20 with Phi_j(l_j)): its pose ``distal[j]``,
+    twist ``V_distal[j]``, motion per unit modal velocity ``S_tip[j]`` and velocity-product
+    acceleration ``c_tip[j]``, about p_j; where the children of j attach."""
+    ne, start = model.modal_index[j, 0], model.modal_index[j, 1]
+    poses, relative, scratch = ws.poses, ws.relative, ws.scratch
+    distal, S_tip = ws.distal, ws.S_tip
+    compose_into(poses[j], ws.tip_h[j], distal[j])
+    for r in range(3):                         # the tip's pose relative to p_j, for Ad about p_j
+        distal[j, r, 3] -= poses[j, r, 3]
+    for r in range(6):
+        relative[r] = 0.0
+    for k in range(ne):
+        Ad_twist_into(distal[j], ws.tip_J[j, :, k], S_tip[j, :, k])
+        for r in range(6):
+            relative[r] += S_tip[j, r, k] * dq[start + k]
+    for r in range(6):
+        ws.V_distal[j, r] = ws.V[j, r] + relative[r]
+    ad_twist_into(ws.V_distal[j], relative, ws.c_tip[j])
+    Ad_twist_into(distal[j], ws.tip_J_dot_dr[j], scratch)
+    for r in range(3):
+        distal[j, r, 3] += poses[j, r, 3]
+    for r in range(6):
+        ws.c_tip[j, r] += scratch[r]
+
+
 @numba.njit(cache=True)
-def tree_kinematics(parent, joint_kind, joint_placement, joint_basis, joint_offset, joint_dof,
-                    v_start, modal, base_pose, base_twist, q, dq):
+def kinematics_pass(model, ws, base_pose, base_twist, q, dq):
     """First forward recursion (eqs. 51, 52, 55): poses, twists and joint terms of every body.
 
-    A child of a modal body is attached to its parent's tip section (eqs. 18-20): the parent's
-    *distal* frame, which moves with the parent's modal coordinates. ``modal`` is None for a
-    model without modal bodies (Numba then compiles the modal branches away) or the tuple of
-    modal arrays of :attr:`softloco.model.Model.modal_arrays`.
+    Writes ``poses`` (base-centred), ``body_pose`` (world), ``V``, ``body_twist``, ``S``, ``c``
+    and, for modal bodies, their tip sections (``distal``, ``V_distal``, ``S_tip``, ``c_tip``):
+    a child of a modal body is attached to its parent's tip section, which moves with the
+    parent's modal coordinates.
 
-    Returns
-    -------
-    poses : (nb, 4, 4)  g_j, body (floating) frame to world.
-    V : (nb, 6)         spatial twists, world frame at the world origin (``Ad(g_j) eta_j``).
-    S : (nv, 6)         world-frame motion subspaces, one row per joint velocity: row
-                        ``v_start[j] + k`` is the k-th column of S_j.
-    c : (nb, 6)         velocity-product accelerations nu_j, world frame.
-    distal : (nb, 4, 4) pose of the tip section of modal bodies, where their children attach
-                        (rows of rigid bodies unset: their children attach to ``poses``).
-    V_distal : (nb, 6)  spatial twist of that frame (modal bodies only).
-    S_tip : (nb, 6, NE) world-frame tip motion per unit modal velocity (``Ad R Phi(l)``).
-    c_tip : (nb, 6)     velocity-product acceleration of the tip section, world frame.
+    Parameters
+    ----------
+    base_pose : (4, 4)   g_0, reference body to world.
+    base_twist : (6,)    eta_0, body frame [m/s; rad/s].
+    q, dq : (nv,)        joint (and modal) coordinates and velocities.
     """
-    nb = parent.shape[0]
-    NE = 0
-    if modal is not None:
-        NE = modal[1].shape[3]
-    poses = np.empty((nb, 4, 4))
-    V = np.empty((nb, 6))
-    S = np.empty((q.shape[0], 6))
-    c = np.zeros((nb, 6))
-    nm = nb if modal is not None else 0      # rows of the tip arrays (none without modes)
-    distal = np.empty((nm, 4, 4))
-    V_distal = np.empty((nm, 6))
-    S_tip = np.zeros((nm, 6, NE))
-    c_tip = np.zeros((nm, 6))
-    g_rel = np.empty((4, 4))
-    S_local = np.empty((6, 6))
-    nu_local = np.empty(6)
-    relative_twist = np.empty(6)
-    scratch = np.empty(6)
-    exp_g, exp_S, exp_nu = exponential_joint_motions(
-        joint_kind, joint_placement, joint_basis, joint_offset, joint_dof, v_start, q, dq
-    )
-    if modal is not None:
-        tip_h, tip_J, tip_J_dot_dr = modal_tip_motions(modal[0], modal[1], modal[2], q, dq)
-    for j in range(nb):
-        if j == 0:
-            poses[0] = base_pose
-            Ad_twist_into(base_pose, base_twist, V[0])
-        else:
-            i = parent[j]
-            d, s = joint_dof[j], v_start[j]
+    parent, joint_dof, v_start, joint_kind = model.parent, model.joint_dof, model.v_start, \
+        model.joint_kind
+    has_modal, modal_index = model.has_modal, model.modal_index
+    poses, V, S, c, distal, V_distal = ws.poses, ws.V, ws.S, ws.c, ws.distal, ws.V_distal
+    relative, scratch, arm, g_rel, S_local = ws.relative, ws.scratch, ws.arm, ws.g_rel, \
+        ws.S_local
+    body_twist, body_pose, nu_local = ws.body_twist, ws.body_pose, ws.nu_local
+    exp_g, exp_S, exp_nu = ws.exp_g, ws.exp_S, ws.exp_nu
+    joint_placement, joint_basis = model.joint_placement, model.joint_basis
+    exponential_joint_motions(model, ws, q, dq)
+    if model.has_modal:
+        modal_tip_motions_into(model.modal_index, model.modal_tip_shapes, model.modal_length,
+                               q, dq, ws.tip_h, ws.tip_J, ws.tip_J_dot_dr, ws.work3)
+    _copy_pose(base_pose, poses[0])
+    poses[0, 0, 3] = poses[0, 1, 3] = poses[0, 2, 3] = 0.0
+    _rotate_twist_into(base_pose, base_twist, V[0])
+    for r in range(6):
+        c[0, r] = 0.0
+    for j in range(parent.shape[0]):
+        if j > 0:
+            i, d, s = parent[j], joint_dof[j], v_start[j]
             if joint_kind[j] == JOINT_EXPONENTIAL:
                 _copy_pose(exp_g[j], g_rel)
                 for r in range(6):
@@ -210,85 +248,49 @@ def tree_kinematics(parent, joint_kind, joint_placement, joint_basis, joint_offs
             else:
                 joint_motion_into(joint_kind[j], joint_placement[j], joint_basis[j],
                                   q[s:s + d], g_rel, S_local, nu_local)
-            parent_pose, parent_twist = poses[i], V[i]
-            if modal is not None:
-                if modal[0][i, 0] > 0:   # a modal parent: attach at its tip section
-                    parent_pose, parent_twist = distal[i], V_distal[i]
-            compose_into(parent_pose, g_rel, poses[j])                        # eq. 51
+            modal_parent = has_modal and modal_index[i, 0] > 0
+            compose_into(distal[i] if modal_parent else poses[i], g_rel, poses[j])   # eq. 51
             for r in range(6):
-                relative_twist[r] = 0.0
+                relative[r] = 0.0
             for k in range(d):
-                Ad_twist_into(poses[j], S_local[:, k], S[s + k])
+                _rotate_twist_into(poses[j], S_local[:, k], S[s + k])
                 for r in range(6):
-                    relative_twist[r] += S[s + k, r] * dq[s + k]
+                    relative[r] += S[s + k, r] * dq[s + k]
+            _arm_into(poses, j, i, arm)
+            shift_twist_into(V_distal[i] if modal_parent else V[i], arm, V[j])
             for r in range(6):
-                V[j, r] = parent_twist[r] + relative_twist[r]                # eq. 52
-            ad_twist_into(V[j], relative_twist, c[j])                        # eq. 55
+                V[j, r] += relative[r]                                               # eq. 52
+            ad_twist_into(V[j], relative, c[j])                                      # eq. 55
             if d > 0 and joint_kind[j] == JOINT_EXPONENTIAL:
-                Ad_twist_into(poses[j], nu_local, scratch)
+                _rotate_twist_into(poses[j], nu_local, scratch)
                 for r in range(6):
                     c[j, r] += scratch[r]
-        if modal is None:
-            continue
-        ne, start = modal[0][j, 0], modal[0][j, 1]
-        if ne == 0:
-            continue
-        # tip section of a modal body (eqs. 18-20 with Phi_i(l_i))
-        compose_into(poses[j], tip_h[j], distal[j])
+        _unrotate_twist_into(poses[j], V[j], body_twist[j])
+        _copy_pose(poses[j], body_pose[j])
+        for r in range(3):
+            body_pose[j, r, 3] += base_pose[r, 3]
+        if has_modal and modal_index[j, 0] > 0:
+            _tip_section(model, ws, j, dq)
+
+
+@numba.njit(cache=True, inline="always")
+def _body_inertias_and_biases(model, ws):
+    """Rigid bodies' inertias IA_j and bias wrenches pA_j = coad(V) M V - M [g; 0] (eq. 53,
+    the sign of -F_j)."""
+    IA, pA, V, momentum, gravity, poses = ws.IA, ws.pA, ws.V, ws.momentum, model.gravity, \
+        ws.poses
+    mass, com, rotational_inertia = model.body_mass, model.body_com, \
+        model.body_rotational_inertia
+    frame = ws.exp_psi
+    for j in range(model.parent.shape[0]):
+        _copy_pose(poses[j], frame)          # the rotation only: about p_j
+        frame[0, 3] = frame[1, 3] = frame[2, 3] = 0.0
+        rigid_inertia_in_frame_into(frame, mass[j], com[j], rotational_inertia[j], IA[j])
+        matvec6_into(IA[j], V[j], momentum)
+        coad_wrench_into(V[j], momentum, pA[j])
         for r in range(6):
-            relative_twist[r] = 0.0
-        for k in range(ne):
-            Ad_twist_into(distal[j], tip_J[j, :, k], S_tip[j, :, k])
-            for r in range(6):
-                relative_twist[r] += S_tip[j, r, k] * dq[start + k]
-        for r in range(6):
-            V_distal[j, r] = V[j, r] + relative_twist[r]
-        ad_twist_into(V_distal[j], relative_twist, c_tip[j])
-        Ad_twist_into(distal[j], tip_J_dot_dr[j], scratch)
-        for r in range(6):
-            c_tip[j, r] += scratch[r]
-    return poses, V, S, c, distal, V_distal, S_tip, c_tip
-
-
-@numba.njit(cache=True)
-def _move_to_body_origins(joint_dof, v_start, modal, poses, V, S, c, S_tip, c_tip):
-    """Express every body's twist, motion subspace and velocity-product terms about its own
-    origin p_j (world axes) instead of the world origin, in place; return the orientations
-    (nb, 4, 4): the poses with zero translation, which map body-frame quantities to these.
-
-    The recursions then move articulated quantities between neighbours over the short arms
-    p_j - p_i; about a distant common origin, the inertias of slender bodies (m |p|^2 against
-    a small torsional inertia) would lose digits (docs/design.md).
-    """
-    nb = poses.shape[0]
-    frames = poses.copy()
-    for j in range(nb):
-        p = poses[j, :3, 3]
-        frames[j, :3, 3] = 0.0
-        shift_twist_into(V[j], p, V[j])
-        shift_twist_into(c[j], p, c[j])
-        for k in range(joint_dof[j]):
-            shift_twist_into(S[v_start[j] + k], p, S[v_start[j] + k])
-        if modal is not None:
-            for k in range(modal[0][j, 0]):
-                shift_twist_into(S_tip[j, :, k], p, S_tip[j, :, k])
-            if modal[0][j, 0] > 0:
-                shift_twist_into(c_tip[j], p, c_tip[j])
-    return frames
-
-
-@numba.njit(cache=True)
-def _add_world_inertias(poses, added_inertia, IA):
-    """IA[j] += Ad(g_j)^-T added_inertia[j] Ad(g_j)^-1 for every body (added mass, world axes;
-    the frames g_j are rotations: quantities about each body's own origin)."""
-    added = np.empty((6, 6))
-    for j in range(poses.shape[0]):
-        rotate_inertia_into(poses[j], added_inertia[j], added)
-        for r in range(6):
-            for col in range(6):
-                IA[j, r, col] += added[r, col]
-
-
+            pA[j, r] = -pA[j, r] - (IA[j, r, 0] * gravity[0] + IA[j, r, 1] * gravity[1]
+                                    + IA[j, r, 2] * gravity[2])
 #: a joint-space inertia whose Cholesky pivot (or diagonal entry) falls below this fraction of
 #: its reference is singular: what remains is round-off (docs/design.md)
 PIVOT_TOLERANCE = 1e-12
@@ -357,164 +359,130 @@ def _joint_space_inertia(S, U, s, d, D):
     return smallest
 
 
-@numba.njit(cache=True)
-def _modal_body_terms(modal, gravity, poses, V, q, dq, modal_force, added_modal, IA, pA):
-    """World-frame generalized terms of every modal body (eq. 17): overwrites IA[j] and pA[j]
-    with ``Ad^-T M Ad^-1`` and ``-Ad^-T F``; returns Mc (nb, NE, 6) = Mc Ad^-1, m (nb, NE, NE)
-    and e (nb, NE) = -(Q + modal force), the modal rows of the body's articulated quantities.
-    ``modal_force`` (nv,) holds, at the modal coordinates, generalized forces applied to the
-    modes (the ``tau_imposed`` entries there); ``added_modal`` (nb, NE, 6 + NE) or (0, 0, 0),
-    added inertia on the modes ``[Mc_a, m_a]`` (floating frame), adds to Mc and m."""
-    (modal_index, _, _, modal_point_scalars, modal_point_inertia, modal_point_shapes,
-     modal_stiffness, modal_damping) = modal
-    nb = modal_index.shape[0]
-    NE = modal_point_shapes.shape[3]
-    Mc_w = np.zeros((nb, NE, 6))
-    m_A = np.zeros((nb, NE, NE))
-    e_A = np.zeros((nb, NE))
-    eta = np.empty(6)
-    for j in range(nb):
-        ne, start, first, count = modal_index[j]
+@numba.njit(cache=True, inline="always")
+def _modal_body_terms(model, ws, q, dq, modal_force, added_modal):
+    """Generalized terms of every modal body (eq. 17), world axes about p_j: overwrites IA[j]
+    and pA[j] with ``Ad(R)^-T M Ad(R)^-1`` and ``-Ad(R)^-T F``, and writes the modal rows of
+    its articulated quantities: ``Mc[j] = Mc Ad(R)^-1``, ``m[j]`` and ``e[j] = -(Q + modal
+    force)``. ``modal_force`` (nv,) holds, at the modal coordinates, generalized forces applied
+    to the modes; ``added_modal`` (nb, NE, 6 + NE) or (0, 0, 0), the added inertia
+    ``[Mc_a, m_a]`` on the modes (floating frame), adds to Mc and m."""
+    modal_index, gravity, gravity_body = model.modal_index, model.gravity, ws.arm
+    for j in range(modal_index.shape[0]):
+        ne, start, first, count = modal_index[j, 0], modal_index[j, 1], modal_index[j, 2], \
+            modal_index[j, 3]
         if ne == 0:
             continue
-        Ad_inv_twist_into(poses[j], V[j], eta)
-        R = poses[j, :3, :3]
+        R = ws.poses[j]
+        for a in range(3):
+            gravity_body[a] = R[0, a] * gravity[0] + R[1, a] * gravity[1] + R[2, a] * gravity[2]
         M, Mc, m, F, Q = modal_terms(
-            modal_point_scalars[first:first + count], modal_point_inertia[first:first + count],
-            modal_point_shapes[first:first + count], ne, modal_stiffness[j], modal_damping[j],
-            q[start:start + ne], dq[start:start + ne], eta, R.T @ gravity,
+            model.modal_point_scalars[first:first + count],
+            model.modal_point_inertia[first:first + count],
+            model.modal_point_shapes[first:first + count], ne, model.modal_stiffness[j],
+            model.modal_damping[j], q[start:start + ne], dq[start:start + ne], ws.body_twist[j],
+            gravity_body,
         )
         if added_modal.shape[0] > 0:
             Mc += added_modal[j, :ne, :6]
             m += added_modal[j, :ne, 6:6 + ne]
-        rotate_inertia_into(poses[j], M, IA[j])          # frames are rotations (about p_j)
-        Ad_inv_transpose_wrench_into(poses[j], -F, pA[j])
-        Mc_w[j, :ne] = Mc @ Ad_inv(poses[j])
-        m_A[j, :ne, :ne] = m
-        e_A[j, :ne] = -(Q + modal_force[start:start + ne])
-    return Mc_w, m_A, e_A
+        rotate_inertia_into(R, M, ws.IA[j])
+        _rotate_twist_into(R, F, ws.pA[j])
+        for k in range(ne):
+            _rotate_twist_into(R, Mc[k], ws.Mc[j, k])
+            ws.e[j, k] = -(Q[k] + modal_force[start + k])
+            for b in range(ne):
+                ws.m[j, k, b] = m[k, b]
+        for r in range(6):
+            ws.pA[j, r] = -ws.pA[j, r]
 
 
 @numba.njit(cache=True)
-def mixed_dynamics_kernel(
-    parent, joint_kind, joint_placement, joint_basis, joint_offset, joint_dof, v_start,
-    modal, joint_stiffness, joint_damping, body_mass, body_com, body_rotational_inertia, gravity,
-    base_pose, base_twist, q, dq, imposed, ddq_imposed, tau_imposed,
-    base_imposed, base_acceleration_imposed, external_wrench, added_inertia,
-    added_modal_inertia,
-):
-    """Mixed forward/inverse dynamics of a free-floating tree of rigid and modal bodies
-    (Appendix 3).
-
-    Model arrays are those of :class:`softloco.model.Model` (``model.kernel_arrays``). Joints
-    may carry a passive spring-damper: ``joint_stiffness`` and ``joint_damping`` (nv, 6) hold,
-    row ``v_start[j] + a``, row a of the joint's (d, d) matrices K_j and C_j; the passive
-    generalised force ``-K_j q_j - C_j dq_j`` (strain joints: the beam's rheology, eq. 39) acts
-    in addition to the actuation torques, which are what ``tau_imposed`` and ``tau`` hold.
-    Modal bodies (``modal`` is None without any, else the tuple ``Model.modal_arrays``; body j
-    has ``modal_index[j, 0]`` modes with coordinates from ``modal_index[j, 1]`` in q) are
-    condensed in the backward recursion (eqs. 63-68) and give their modal accelerations in the
-    second forward one (eq. 73); their children hang at their tip section.
-
-    Parameters
-    ----------
-    base_pose : (4, 4)         g_0, reference body to world.
-    base_twist : (6,)          eta_0, body frame [m/s; rad/s].
-    q, dq : (nv,)              joint (and modal) coordinates and velocities.
-    imposed : (nv,) bool       bo(j): True where the acceleration is imposed (never modal).
-    ddq_imposed : (nv,)        imposed accelerations (read where ``imposed``).
-    tau_imposed : (nv,)        imposed actuation torques (read where not ``imposed``); at modal
-                               coordinates, generalized forces on the modes.
-    base_imposed : bool        True: the reference body's acceleration is imposed (a moving
-                               clamp); False: it is computed (free-floating, eq. 22).
-    base_acceleration_imposed : (6,) d eta_0/dt, body frame (read if ``base_imposed``).
-    external_wrench : (nb, 6)  external wrench on each body, body frame, about the body origin;
-                               an empty (0, 6) array for none.
-    added_inertia : (nb, 6, 6) acceleration-dependent load ``-A_j eta_dot_j``, body frame; an
-                               empty (0, 6, 6) array for none.
-    added_modal_inertia : (nb, NE, 6 + NE)  on modal bodies, the rest of the added inertia:
-                               the load on the modes is ``-[Mc_a, m_a] [eta_dot_j; r_ddot]``
-                               (and ``-Mc_a^T r_ddot`` joins the body's); (0, 0, 0) for none.
-
-    Returns
-    -------
-    base_acceleration : (6,)   d eta_0/dt, body frame.
-    ddq : (nv,)                joint and modal accelerations.
-    tau : (nv,)                actuation torques (imposed ones, and those computed, eq. 70).
-    body_wrench : (nb, 6)      wrench from the parent onto body j through joint j, body frame;
-                               row 0: the wrench that drives an imposed base (zero if free).
-    body_acceleration : (nb, 6) d eta_j/dt, body frame.
-    poses : (nb, 4, 4)         g_j.
-    """
-    nb = parent.shape[0]
-    # The dynamics is invariant under a translation of the world frame (uniform gravity, loads
-    # in body frames), and world-origin quantities such as m p p^T lose digits far from the
-    # origin: compute with the origin at the base and put the translation back in the poses.
-    origin = base_pose[:3, 3].copy()
-    centred_base = base_pose.copy()
-    centred_base[:3, 3] = 0.0
-    poses, V, S, c, _, _, S_tip, c_tip = tree_kinematics(
-        parent, joint_kind, joint_placement, joint_basis, joint_offset, joint_dof, v_start,
-        modal, centred_base, base_twist, q, dq,
-    )
-    frames = _move_to_body_origins(joint_dof, v_start, modal, poses, V, S, c, S_tip, c_tip)
-    IA = np.empty((nb, 6, 6))
-    pA = np.empty((nb, 6))
-    momentum = np.empty(6)
-    wrench = np.empty(6)
-    for j in range(nb):
-        rigid_inertia_in_frame_into(frames[j], body_mass[j], body_com[j],
-                                    body_rotational_inertia[j], IA[j])
-        matvec6_into(IA[j], V[j], momentum)
-        coad_wrench_into(V[j], momentum, pA[j])
-        # eq. 53, bias = -(coad(V) M V + gravity); gravity wrench = M [g; 0]
-        for r in range(6):
-            pA[j, r] = -pA[j, r] - (IA[j, r, 0] * gravity[0] + IA[j, r, 1] * gravity[1]
-                                    + IA[j, r, 2] * gravity[2])
-    if modal is not None:
-        Mc, m_A, e_A = _modal_body_terms(modal, gravity, frames, V, q, dq, tau_imposed,
-                                         added_modal_inertia, IA, pA)
-    for j in range(nb):
-        if external_wrench.shape[0] > 0:
-            Ad_inv_transpose_wrench_into(frames[j], external_wrench[j], wrench)
+def body_terms_pass(model, ws, q, dq, tau_imposed, external_wrench, added_inertia,
+                    added_modal_inertia):
+    """Each body's inertia ``IA[j]`` and bias wrench ``pA[j]`` (eq. 53; eq. 17 for modal
+    bodies, with their modal rows), gravity, the external wrenches and the added inertias
+    included. Needs :func:`kinematics_pass`. Arguments as in :func:`mixed_dynamics_kernel`."""
+    _body_inertias_and_biases(model, ws)
+    if model.has_modal:
+        _modal_body_terms(model, ws, q, dq, tau_imposed, added_modal_inertia)
+    poses, IA, pA, wrench, added = ws.poses, ws.IA, ws.pA, ws.wrench, ws.added
+    if external_wrench.shape[0] > 0:
+        for j in range(model.parent.shape[0]):
+            _rotate_twist_into(poses[j], external_wrench[j], wrench)
             for r in range(6):
                 pA[j, r] -= wrench[r]
     if added_inertia.shape[0] > 0:
-        _add_world_inertias(frames, added_inertia, IA)
+        for j in range(model.parent.shape[0]):
+            rotate_inertia_into(poses[j], added_inertia[j], added)
+            for r in range(6):
+                for col in range(6):
+                    IA[j, r, col] += added[r, col]
 
-    # Backward recursion (eqs. 56-68).
-    # per joint velocity v = v_start[j] + a: U[v] = column a of M^+ S_j, u[v], D_inv[v, :d] = row
-    # a of k^-1
-    nv = q.shape[0]
-    U = np.empty((nv, 6))
-    D_inv = np.empty((nv, 6))
-    u = np.empty(nv)
-    D = np.empty((6, 6))
-    W = np.empty((6, 6))
-    L = np.empty((6, 6))
-    L_inv = np.empty((6, 6))
-    Ia = np.empty((6, 6))
-    pa = np.empty(6)
-    Ia_parent = np.empty((6, 6))
-    pa_parent = np.empty(6)
-    arm = np.empty(3)
-    gamma = np.empty(6)
-    scratch = np.empty(6)
-    if modal is not None:
-        m_inv = np.zeros_like(m_A)
-        L_modal = np.empty(m_A.shape[1:])
-        L_inv_modal = np.empty(m_A.shape[1:])
-    for j in range(nb - 1, -1, -1):
-        if modal is not None:
-            if modal[0][j, 0] > 0:
-                _condense_modal(j, modal[0][j, 0], IA[j], pA[j], Mc[j], m_A[j], e_A[j], m_inv[j],
-                                L_modal, L_inv_modal)
+
+@numba.njit(cache=True, inline="always")
+def _free_single_dof(K, C, IA, pA, S, U, u, D_inv, c, Ia, pa, j, s, q, dq, tau_imposed):
+    """Eqs. 58-61 for a free one-DoF joint (revolute, prismatic): with ``U = M^+ S`` (6,) and
+    the scalar ``k = S . U``, ``Upsilon = M^+ - U U^T / k`` into ``Ia`` and
+    ``pa = pA + M^+ c + U (u - U . c) / k``, ``u = tau - K q - C dq - S . pA``; one sweep over
+    M^+ gives both ``M^+ S`` and ``M^+ c``. The general form is in :func:`articulated_pass`."""
+    k = 0.0
+    magnitude = 0.0
+    u_s = tau_imposed[s] - K[s, 0] * q[s] - C[s, 0] * dq[s]
+    U_c = 0.0
+    for r in range(6):
+        value, bias = 0.0, 0.0
+        for col in range(6):
+            value += IA[j, r, col] * S[s, col]
+            bias += IA[j, r, col] * c[j, col]
+        U[s, r] = value
+        pa[r] = pA[j, r] + bias
+        k += S[s, r] * value
+        magnitude += abs(S[s, r] * value)
+        u_s -= S[s, r] * pA[j, r]
+        U_c += value * c[j, r]
+    u[s] = u_s
+    ratio = 1.0                      # NaN: left to propagate (a run reports the divergence)
+    if magnitude > 0.0:
+        ratio = k / magnitude
+    elif magnitude == 0.0:
+        ratio = 0.0
+    if ratio <= PIVOT_TOLERANCE:     # as :func:`_joint_space_inertia` judges it
+        raise SingularInertiaError(j, ratio)
+    D_inv[s, 0] = 1.0 / k
+    gain = (u_s - U_c) / k
+    for r in range(6):
+        pa[r] += U[s, r] * gain
+        scaled = U[s, r] / k
+        for col in range(r, 6):     # one triangle mirrored: exactly symmetric
+            Ia[r, col] = Ia[col, r] = IA[j, r, col] - scaled * U[s, col]
+
+
+@numba.njit(cache=True)
+def articulated_pass(model, ws, q, dq, imposed, ddq_imposed, tau_imposed):
+    """Backward recursion (eqs. 56-68), leaf to root: articulated inertias ``IA`` and bias
+    wrenches ``pA``, the free joints' ``U``, ``D_inv``, ``u``, the modal bodies condensed
+    (``m_inv``). Needs :func:`body_terms_pass`.
+
+    One loop over locals bound once: reading a field of a Numba structure costs reference
+    counts, and per body and per field they add up to more than the arithmetic.
+    """
+    parent, joint_dof, v_start = model.parent, model.joint_dof, model.v_start
+    has_modal, modal_index = model.has_modal, model.modal_index
+    K, C = model.joint_stiffness, model.joint_damping
+    poses, arm, Ia, pa, IA, pA, S, c = ws.poses, ws.arm, ws.Ia, ws.pa, ws.IA, ws.pA, ws.S, ws.c
+    U, u, D, D_inv, W, gamma, scratch = ws.U, ws.u, ws.D, ws.D_inv, ws.W, ws.gamma, ws.scratch
+    L, L_inv = ws.L, ws.L_inv
+    for j in range(parent.shape[0] - 1, -1, -1):
+        if has_modal and modal_index[j, 0] > 0:
+            _condense_modal(ws, j, modal_index[j, 0])
         if j == 0:
             break
-        i = parent[j]
-        d, s = joint_dof[j], v_start[j]
-        if d == 0 or imposed[s]:
-            # bo(j) = 1: Upsilon = M_j^+, gamma = zeta_j (eqs. 56-57)
+        i, d, s = parent[j], joint_dof[j], v_start[j]
+        if d == 1 and not imposed[s]:
+            _free_single_dof(K, C, IA, pA, S, U, u, D_inv, c, Ia, pa, j, s, q, dq, tau_imposed)
+        elif d == 0 or imposed[s]:
+            # bo(j) = 1 (eqs. 56-57): Upsilon = M_j^+, pa = pA + M^+ zeta_j, zeta = c + S ddq
             for r in range(6):
                 gamma[r] = c[j, r]
                 for k in range(d):
@@ -525,26 +493,23 @@ def mixed_dynamics_kernel(
                 for col in range(6):
                     Ia[r, col] = IA[j, r, col]
         else:
-            # bo(j) = 0 (eqs. 58-61): U = M^+ A, k = A^T M^+ A, u = tau + A^T F^+
+            # bo(j) = 0, d > 1 (eqs. 58-61): U = M^+ S, k = S^T M^+ S,
+            # u = tau - K q - C dq - S^T pA
             for k in range(d):
                 matvec6_into(IA[j], S[s + k], U[s + k])
             for a in range(d):
                 u[s + a] = tau_imposed[s + a]
                 for b in range(d):   # passive spring-damper
-                    u[s + a] -= (joint_stiffness[s + a, b] * q[s + b]
-                                 + joint_damping[s + a, b] * dq[s + b])
+                    u[s + a] -= K[s + a, b] * q[s + b] + C[s + a, b] * dq[s + b]
                 for r in range(6):
                     u[s + a] -= S[s + a, r] * pA[j, r]
             ratio = _joint_space_inertia(S, U, s, d, D)
             if ratio > PIVOT_TOLERANCE:
-                if d == 1:
-                    D_inv[s, 0] = 1.0 / D[0, 0]
-                else:
-                    ratio = _spd_inverse(D, d, D_inv[s:s + d], L, L_inv)
+                ratio = _spd_inverse(D, d, D_inv[s:s + d], L, L_inv)
             if ratio <= PIVOT_TOLERANCE:
                 raise SingularInertiaError(j, ratio)
             # W = U k^-1; Upsilon = M^+ - W U^T (eqs. 59-60);
-            # gamma-term: pa = p^A + Upsilon c + W u = p^A + M^+ c + W (u - U^T c) (eq. 61)
+            # pa = p^A + Upsilon c + W u = p^A + M^+ c + W (u - U^T c) (eq. 61)
             for r in range(6):
                 for b in range(d):
                     W[r, b] = 0.0
@@ -566,49 +531,54 @@ def mixed_dynamics_kernel(
                         update += W[r, a] * U[s + a, col]
                     Ia[r, col] = Ia[col, r] = IA[j, r, col] - update
         # accumulate on the parent, moved from p_j to p_i (eqs. 62-66)
-        for r in range(3):
-            arm[r] = poses[j, r, 3] - poses[i, r, 3]
-        if modal is not None:
-            if modal[0][i, 0] > 0:      # the child hangs at the tip of a modal parent
-                Ia_parent[:] = 0.0
-                pa_parent[:] = 0.0
-                shift_inertia_add_into(Ia, arm, Ia_parent)
-                shift_wrench_add_into(pa, arm, pa_parent)
-                _accumulate_on_tip(modal[0][i, 0], Ia_parent, pa_parent, S_tip[i], c_tip[i],
-                                   IA[i], pA[i], Mc[i], m_A[i], e_A[i])
+        _arm_into(poses, j, i, arm)
+        if has_modal and modal_index[i, 0] > 0:
+            _accumulate_on_tip(ws, i, modal_index[i, 0])   # a child of a modal parent
         shift_inertia_add_into(Ia, arm, IA[i])
         shift_wrench_add_into(pa, arm, pA[i])
 
-    # Locomotion model (eq. 22): M_0^+ A_0 = F_0^+ = -pA_0, unless the base motion is imposed.
-    A = np.empty((nb, 6))
-    body_wrench = np.zeros((nb, 6))
+
+@numba.njit(cache=True)
+def base_acceleration_pass(ws, base_imposed, base_acceleration_imposed):
+    """Locomotion model (eq. 22): ``M_0^+ A_0 = F_0^+ = -pA_0`` gives the base acceleration
+    ``A[0]``, unless it is imposed (``base_imposed``: a moving clamp; then ``body_wrench[0]``
+    is the wrench that drives it). Needs :func:`articulated_pass`."""
+    A, scratch, R = ws.A, ws.scratch, ws.poses[0]
     if base_imposed:
-        Ad_twist_into(frames[0], base_acceleration_imposed, A[0])
-        matvec6_into(IA[0], A[0], scratch)
+        _rotate_twist_into(R, base_acceleration_imposed, A[0])
+        matvec6_into(ws.IA[0], A[0], scratch)
         for r in range(6):
-            scratch[r] += pA[0, r]
-        Ad_transpose_wrench_into(frames[0], scratch, body_wrench[0])
+            scratch[r] += ws.pA[0, r]
+        _unrotate_twist_into(R, scratch, ws.body_wrench[0])
     else:
-        base_inverse = np.empty((6, 6))
-        ratio = _spd_inverse(IA[0], 6, base_inverse, L, L_inv)
+        ratio = _spd_inverse(ws.IA[0], 6, ws.base_inverse, ws.L, ws.L_inv)
         if ratio <= PIVOT_TOLERANCE:
             raise SingularInertiaError(0, ratio)
-        matvec6_into(base_inverse, pA[0], A[0])
+        matvec6_into(ws.base_inverse, ws.pA[0], A[0])
         for r in range(6):
             A[0, r] = -A[0, r]
+            ws.body_wrench[0, r] = 0.0
 
-    # Second forward recursion (eqs. 69-73).
-    ddq = ddq_imposed.copy()
-    tau = tau_imposed.copy()
-    body_acceleration = np.empty((nb, 6))
-    A_distal = np.empty((nb, 6))
-    a = np.empty(6)
-    f = np.empty(6)
-    for j in range(nb):
+
+@numba.njit(cache=True)
+def acceleration_pass(model, ws, q, dq, imposed, ddq_imposed, tau_imposed, full_outputs):
+    """Second forward recursion (eqs. 69-73), root to leaf: body accelerations ``A``, the free
+    joints' accelerations into ``ddq`` (eq. 71), the imposed joints' torques into ``tau``
+    (eq. 70), the modal accelerations (eq. 73); with ``full_outputs``, also ``body_wrench`` and
+    ``body_acceleration`` (body frames). Needs :func:`base_acceleration_pass`."""
+    parent, joint_dof, v_start = model.parent, model.joint_dof, model.v_start
+    has_modal, modal_index = model.has_modal, model.modal_index
+    K, C = model.joint_stiffness, model.joint_damping
+    A, a, f, scratch, arm, ddq, tau = ws.A, ws.a, ws.f, ws.scratch, ws.arm, ws.ddq, ws.tau
+    poses, A_distal, c, u, U, D_inv, S = ws.poses, ws.A_distal, ws.c, ws.u, ws.U, ws.D_inv, ws.S
+    IA, pA, body_wrench, body_acceleration = ws.IA, ws.pA, ws.body_wrench, ws.body_acceleration
+    for k in range(ddq.shape[0]):
+        ddq[k] = ddq_imposed[k]
+        tau[k] = tau_imposed[k]
+    for j in range(parent.shape[0]):
         d, s = joint_dof[j], v_start[j]
         if j > 0:
-            for r in range(3):
-                arm[r] = poses[j, r, 3] - poses[parent[j], r, 3]
+            _arm_into(poses, j, parent[j], arm)
             shift_twist_into(A_distal[parent[j]], arm, a)
             for r in range(6):
                 a[r] += c[j, r]                                             # eq. 69
@@ -625,88 +595,183 @@ def mixed_dynamics_kernel(
                 for k in range(d):
                     a[r] += S[s + k, r] * ddq[s + k]                        # eq. 72
                 A[j, r] = a[r]
-            matvec6_into(IA[j], a, f)
-            for r in range(6):
-                f[r] += pA[j, r]
-            if d > 0 and imposed[s]:
+            imposed_torque = d > 0 and imposed[s]
+            if imposed_torque or full_outputs:
+                matvec6_into(IA[j], a, f)
+                for r in range(6):
+                    f[r] += pA[j, r]
+            if imposed_torque:
                 for k in range(d):                                          # eq. 70
                     tau[s + k] = 0.0
                     for r in range(6):
                         tau[s + k] += S[s + k, r] * f[r]
                     for b in range(d):   # the actuator supplies what the spring-damper does not
-                        tau[s + k] += (joint_stiffness[s + k, b] * q[s + b]
-                                       + joint_damping[s + k, b] * dq[s + b])
-            Ad_transpose_wrench_into(frames[j], f, body_wrench[j])
-        Ad_inv_twist_into(frames[j], A[j], body_acceleration[j])
+                        tau[s + k] += K[s + k, b] * q[s + b] + C[s + k, b] * dq[s + b]
+            if full_outputs:
+                _unrotate_twist_into(poses[j], f, body_wrench[j])
+        if full_outputs or j == 0:
+            _unrotate_twist_into(poses[j], A[j], body_acceleration[j])
         for r in range(6):
             A_distal[j, r] = A[j, r]
-        if modal is not None:
-            if modal[0][j, 0] > 0:
-                _modal_accelerations(modal[0][j, 0], modal[0][j, 1], A[j], Mc[j], e_A[j],
-                                     m_inv[j], S_tip[j], c_tip[j], ddq, A_distal[j])
-    for j in range(nb):
-        for r in range(3):
-            poses[j, r, 3] += origin[r]
-    return body_acceleration[0].copy(), ddq, tau, body_wrench, body_acceleration, poses
-
-
-@numba.njit(cache=True, inline="always")
-def _condense_modal(j, ne, IA, pA, Mc, m, e, m_inv, L, L_inv):
-    """Modal condensation (eqs. 67-68) of body j: IA -= Mc^T m^-1 Mc, pA -= Mc^T m^-1 e;
-    m_inv = m^-1. Every matrix is kept exactly symmetric (docs/design.md); ``L``, ``L_inv``
-    are (NE, NE) scratch."""
-    symmetrize(m, ne)
-    ratio = _spd_inverse(m, ne, m_inv, L, L_inv)
-    if ratio <= PIVOT_TOLERANCE:
-        raise SingularInertiaError(j, ratio)
-    W = Mc[:ne].T @ m_inv[:ne, :ne]
-    reduction = W @ Mc[:ne]
-    symmetrize(reduction, 6)
-    IA -= reduction
-    pA -= W @ e[:ne]
-
-
-@numba.njit(cache=True, inline="always")
-def _accumulate_on_tip(ne, Ia, pa, S_tip, c_tip, IA, pA, Mc, m, e):
-    """A child hanging at the tip of a modal parent (eqs. 63-66): its articulated wrench
-    ``Ia (A_parent + S_tip r_ddot + c_tip) + pa`` couples to the parent's modal rows."""
-    bias = pa + Ia @ c_tip
-    pA += Ia @ c_tip
-    S = S_tip[:, :ne]
-    Mc[:ne] += S.T @ Ia
-    coupling = S.T @ Ia @ S
-    symmetrize(coupling, ne)
-    m[:ne, :ne] += coupling
-    e[:ne] += S.T @ bias
-
-
-@numba.njit(cache=True, inline="always")
-def _modal_accelerations(ne, start, A, Mc, e, m_inv, S_tip, c_tip, ddq, A_distal):
-    """Modal accelerations (eq. 73) and the tip acceleration children see."""
-    r_ddot = -(m_inv[:ne, :ne] @ (Mc[:ne] @ A + e[:ne]))
-    ddq[start:start + ne] = r_ddot
-    A_distal += S_tip[:, :ne] @ r_ddot + c_tip
+        if has_modal and modal_index[j, 0] > 0:
+            _modal_accelerations(ws, j, modal_index[j, 0], modal_index[j, 1])
+    for r in range(6):
+        ws.base_acceleration[r] = body_acceleration[0, r]
 
 
 @numba.njit(cache=True)
-def acceleration_kernel(
-    parent, joint_kind, joint_placement, joint_basis, joint_offset, joint_dof, v_start,
-    modal, joint_stiffness, joint_damping, body_mass, body_com, body_rotational_inertia, gravity,
-    base_pose, base_twist, q, dq, imposed, ddq_imposed, tau_imposed,
-    base_imposed, base_acceleration_imposed, external_wrench, added_inertia,
-    added_modal_inertia,
-):
-    """The accelerations of :func:`mixed_dynamics_kernel` only, as one (6 + nv,) array
-    ``[d eta_0/dt; ddq]``: the right-hand side an integrator needs, without boxing the other
-    outputs into Python objects (about 2 us saved per call)."""
-    base_acceleration, ddq, _, _, _, _ = mixed_dynamics_kernel(
-        parent, joint_kind, joint_placement, joint_basis, joint_offset, joint_dof, v_start,
-        modal, joint_stiffness, joint_damping, body_mass, body_com, body_rotational_inertia,
-        gravity, base_pose, base_twist, q, dq, imposed, ddq_imposed, tau_imposed,
-        base_imposed, base_acceleration_imposed, external_wrench, added_inertia,
-        added_modal_inertia,
-    )
-    out = np.empty(6 + ddq.shape[0])
-    out[:6] = base_acceleration
-    out[6:] = ddq
-    return out
+def dynamics_passes(model, ws, q, dq, imposed, ddq_imposed, tau_imposed, base_imposed,
+                    base_acceleration_imposed, external_wrench, added_inertia,
+                    added_modal_inertia, full_outputs):
+    """Passes 2-5 of the mixed algorithm, after :func:`kinematics_pass` (the step loop runs the
+    loads in between, on the poses and twists it wrote). Arguments as in
+    :func:`mixed_dynamics_kernel`."""
+    body_terms_pass(model, ws, q, dq, tau_imposed, external_wrench, added_inertia,
+                    added_modal_inertia)
+    articulated_pass(model, ws, q, dq, imposed, ddq_imposed, tau_imposed)
+    base_acceleration_pass(ws, base_imposed, base_acceleration_imposed)
+    acceleration_pass(model, ws, q, dq, imposed, ddq_imposed, tau_imposed, full_outputs)
+
+
+@numba.njit(cache=True)
+def mixed_dynamics_kernel(model, ws, base_pose, base_twist, q, dq, imposed, ddq_imposed,
+                          tau_imposed, base_imposed, base_acceleration_imposed, external_wrench,
+                          added_inertia, added_modal_inertia, full_outputs):
+    """Mixed forward/inverse dynamics of a free-floating tree of rigid and modal bodies
+    (Appendix 3): the five passes in order, outputs into the workspace ``ws``
+    (``base_acceleration``, ``ddq``, ``tau``, ``body_wrench``, ``body_acceleration``,
+    ``body_pose``).
+
+    Joints may carry a passive spring-damper: ``model.joint_stiffness`` and ``joint_damping``
+    (nv, 6) hold, row ``v_start[j] + a``, row a of the joint's (d, d) matrices K_j and C_j; the
+    passive generalised force ``-K_j q_j - C_j dq_j`` (strain joints: the beam's rheology,
+    eq. 39) acts in addition to the actuation torques, which are what ``tau_imposed`` and
+    ``tau`` hold. Modal bodies (body j has ``modal_index[j, 0]`` modes with coordinates from
+    ``modal_index[j, 1]`` in q) are condensed in the backward recursion (eqs. 63-68) and give
+    their modal accelerations in the second forward one (eq. 73); their children hang at their
+    tip section.
+
+    Parameters
+    ----------
+    model : ModelData          :attr:`softloco.model.Model.data`.
+    ws : WorkspaceData         :attr:`softloco.dynamics.workspace.Workspace.data` (written).
+    base_pose : (4, 4)         g_0, reference body to world.
+    base_twist : (6,)          eta_0, body frame [m/s; rad/s].
+    q, dq : (nv,)              joint (and modal) coordinates and velocities.
+    imposed : (nv,) bool       bo(j): True where the acceleration is imposed (never modal).
+    ddq_imposed : (nv,)        imposed accelerations (read where ``imposed``).
+    tau_imposed : (nv,)        imposed actuation torques (read where not ``imposed``); at modal
+                               coordinates, generalized forces on the modes.
+    base_imposed : bool        True: the reference body's acceleration is imposed (a moving
+                               clamp); False: it is computed (free-floating, eq. 22).
+    base_acceleration_imposed : (6,) d eta_0/dt, body frame (read if ``base_imposed``).
+    external_wrench : (nb, 6)  external wrench on each body, body frame, about the body origin;
+                               an empty (0, 6) array for none.
+    added_inertia : (nb, 6, 6) acceleration-dependent load ``-A_j eta_dot_j``, body frame; an
+                               empty (0, 6, 6) array for none.
+    added_modal_inertia : (nb, NE, 6 + NE)  on modal bodies, the rest of the added inertia:
+                               the load on the modes is ``-[Mc_a, m_a] [eta_dot_j; r_ddot]``
+                               (and ``-Mc_a^T r_ddot`` joins the body's); (0, 0, 0) for none.
+    full_outputs : bool        False: only the accelerations and torques (what an integrator
+                               needs); True: also ``body_wrench`` and ``body_acceleration``.
+    """
+    kinematics_pass(model, ws, base_pose, base_twist, q, dq)
+    dynamics_passes(model, ws, q, dq, imposed, ddq_imposed, tau_imposed, base_imposed,
+                    base_acceleration_imposed, external_wrench, added_inertia,
+                    added_modal_inertia, full_outputs)
+
+
+@numba.njit(cache=True, inline="always")
+def _condense_modal(ws, j, ne):
+    """Modal condensation (eqs. 67-68) of body j: ``m_inv = m^-1``, ``IA -= Mc^T m^-1 Mc``,
+    ``pA -= Mc^T m^-1 e``. Every matrix is kept exactly symmetric (docs/design.md). Scalar
+    loops over the workspace: no temporary array in the recursion's loop."""
+    m, m_inv, Mc, e, IA, pA, W = ws.m, ws.m_inv, ws.Mc, ws.e, ws.IA, ws.pA, ws.modal_W
+    symmetrize(m[j], ne)
+    ratio = _spd_inverse(m[j], ne, m_inv[j], ws.L_modal, ws.L_inv_modal)
+    if ratio <= PIVOT_TOLERANCE:
+        raise SingularInertiaError(j, ratio)
+    for r in range(6):                       # W = Mc^T m^-1 (6, ne)
+        for b in range(ne):
+            total = 0.0
+            for a in range(ne):
+                total += Mc[j, a, r] * m_inv[j, a, b]
+            W[r, b] = total
+    for r in range(6):
+        total = 0.0
+        for b in range(ne):
+            total += W[r, b] * e[j, b]
+        pA[j, r] -= total
+        for col in range(r, 6):              # one triangle mirrored
+            total = 0.0
+            for b in range(ne):
+                total += W[r, b] * Mc[j, b, col]
+            IA[j, r, col] -= total
+            if col != r:
+                IA[j, col, r] -= total
+
+
+@numba.njit(cache=True, inline="always")
+def _accumulate_on_tip(ws, i, ne):
+    """A child hanging at the tip of the modal parent i (eqs. 63-66): its articulated inertia
+    and bias (``Ia``, ``pa``, moved to p_i) act through the tip's motion
+    ``A_i + S_tip r_ddot + c_tip``: ``pA_i += Ia c_tip``, ``Mc_i += S_tip^T Ia``,
+    ``m_i += S_tip^T Ia S_tip`` and ``e_i += S_tip^T (pa + Ia c_tip)``."""
+    Ia, pa, S, c_tip, IaS = ws.Ia_parent, ws.pa_parent, ws.S_tip, ws.c_tip, ws.modal_W
+    for r in range(6):
+        pa[r] = 0.0
+        for col in range(6):
+            Ia[r, col] = 0.0
+    shift_inertia_add_into(ws.Ia, ws.arm, Ia)
+    shift_wrench_add_into(ws.pa, ws.arm, pa)
+    for r in range(6):
+        total = 0.0
+        for col in range(6):
+            total += Ia[r, col] * c_tip[i, col]
+        ws.pA[i, r] += total
+        pa[r] += total                       # the bias pa + Ia c_tip
+        for b in range(ne):
+            value = 0.0
+            for col in range(6):
+                value += Ia[r, col] * S[i, col, b]
+            IaS[r, b] = value                # Ia S_tip (6, ne)
+    for a in range(ne):
+        total = 0.0
+        for r in range(6):
+            total += S[i, r, a] * pa[r]
+        ws.e[i, a] += total
+        for col in range(6):
+            total = 0.0
+            for r in range(6):
+                total += S[i, r, a] * Ia[r, col]
+            ws.Mc[i, a, col] += total
+        for b in range(a, ne):               # one triangle mirrored
+            total = 0.0
+            for r in range(6):
+                total += S[i, r, a] * IaS[r, b]
+            ws.m[i, a, b] += total
+            if b != a:
+                ws.m[i, b, a] += total
+
+
+@numba.njit(cache=True, inline="always")
+def _modal_accelerations(ws, j, ne, start):
+    """Modal accelerations (eq. 73), ``r_ddot = -m^-1 (Mc A_j + e)``, into ``ddq``, and the
+    tip acceleration children see, ``A_distal = A_j + S_tip r_ddot + c_tip``."""
+    rate, r_ddot = ws.modal_vector[0], ws.modal_vector[1]
+    for a in range(ne):
+        total = ws.e[j, a]
+        for r in range(6):
+            total += ws.Mc[j, a, r] * ws.A[j, r]
+        rate[a] = total
+    for a in range(ne):
+        total = 0.0
+        for b in range(ne):
+            total -= ws.m_inv[j, a, b] * rate[b]
+        r_ddot[a] = total
+        ws.ddq[start + a] = total
+    for r in range(6):
+        total = ws.c_tip[j, r]
+        for a in range(ne):
+            total += ws.S_tip[j, r, a] * r_ddot[a]
+        ws.A_distal[j, r] += total

@@ -6,13 +6,14 @@ from dataclasses import dataclass
 import numba
 import numpy as np
 
-from softloco.dynamics.kernels import tree_kinematics
+from softloco.dynamics.kernels import kinematics_pass
 from softloco.dynamics.modal import modal_terms
+from softloco.dynamics.workspace import shared_workspace
 from softloco.spatial.action import (
     Ad_inv_transpose_wrench_into,
-    Ad_inv_twist_into,
     matvec6_into,
     rigid_inertia_in_frame_into,
+    shift_twist_into,
 )
 from softloco.state import check_state_for
 
@@ -36,70 +37,82 @@ class Kinematics:
 def forward_kinematics(model, state):
     """Poses and twists of every body of ``model`` in ``state``; returns :class:`Kinematics`."""
     check_state_for(model, state)
-    return Kinematics(*body_motion(model.kinematics_arrays, state.base_pose, state.base_twist,
-                                   state.q, state.dq))
+    workspace = shared_workspace(model)
+    with workspace.lock:
+        return Kinematics(*body_motion(model.data, workspace.data, state.base_pose,
+                                       state.base_twist, state.q, state.dq))
 
 
 @numba.njit(cache=True, inline="always")
-def body_motion(kinematics_arrays, base_pose, base_twist, q, dq):
-    """Poses (nb, 4, 4), body-frame twists (nb, 6) and spatial twists (nb, 6, world frame) of
-    every body, from ``model.kinematics_arrays`` and a state's arrays (not checked: the caller
-    holds a valid state)."""
-    poses, V = tree_kinematics(*kinematics_arrays, base_pose, base_twist, q, dq)[:2]
-    twists = np.empty((poses.shape[0], 6))
-    for j in range(poses.shape[0]):
-        Ad_inv_twist_into(poses[j], V[j], twists[j])
-    return poses, twists, V
+def _spatial_twist_into(ws, j, out):
+    """out (6,) = the twist of body j, world axes about the world origin (``Ad(g_j) eta_j``)."""
+    for r in range(3):
+        ws.arm[r] = -ws.body_pose[j, r, 3]
+    shift_twist_into(ws.V[j], ws.arm, out)
 
 
 @numba.njit(cache=True)
-def system_invariants(parent, joint_kind, joint_placement, joint_basis, joint_offset, joint_dof,
-                      v_start, modal, joint_stiffness, joint_damping, body_mass, body_com,
-                      body_rotational_inertia, gravity, base_pose, base_twist, q, dq):
+def body_motion(model, ws, base_pose, base_twist, q, dq):
+    """Poses (nb, 4, 4), body-frame twists (nb, 6) and spatial twists (nb, 6, world frame about
+    the world origin) of every body: the :func:`~softloco.dynamics.kernels.kinematics_pass`
+    into the workspace ``ws``, copied out (the state's arrays are not checked: the caller
+    holds a valid state)."""
+    kinematics_pass(model, ws, base_pose, base_twist, q, dq)
+    nb = ws.poses.shape[0]
+    spatial = np.empty((nb, 6))
+    for j in range(nb):
+        _spatial_twist_into(ws, j, spatial[j])
+    return ws.body_pose.copy(), ws.body_twist.copy(), spatial
+
+
+@numba.njit(cache=True)
+def system_invariants(model, ws, base_pose, base_twist, q, dq):
     """Whole-system invariants at one state, every kind of body included: the one
     implementation behind :func:`invariants`, the series that runs record and their divergence
     checks.
 
-    Takes ``model.kernel_arrays`` and the state. Returns the spatial momentum (6,) (world axes,
-    about the world origin, ``[kg m/s; kg m^2/s]``), the first moment of mass (3,) (kg m), the
-    kinetic energy, the gravitational potential energy ``-g . first moment`` and the elastic
-    energy (J): ``1/2 q^T K q`` of the joints' passive springs (beam strain joints included)
-    plus ``1/2 r^T K r`` of the modal bodies' modes.
+    Takes the model's :class:`~softloco.model.data.ModelData`, a workspace and the state.
+    Returns the spatial momentum (6,) (world axes, about the world origin,
+    ``[kg m/s; kg m^2/s]``), the first moment of mass (3,) (kg m), the kinetic energy, the
+    gravitational potential energy ``-g . first moment`` and the elastic energy (J):
+    ``1/2 q^T K q`` of the joints' passive springs (beam strain joints included) plus
+    ``1/2 r^T K r`` of the modal bodies' modes.
     """
-    poses, V = tree_kinematics(parent, joint_kind, joint_placement, joint_basis, joint_offset,
-                               joint_dof, v_start, modal, base_pose, base_twist, q, dq)[:2]
+    kinematics_pass(model, ws, base_pose, base_twist, q, dq)
+    poses, twist, inertia, h = ws.body_pose, ws.twist, ws.Ia, ws.momentum
     momentum = np.zeros(6)
     first_moment = np.zeros(3)
     kinetic = 0.0
-    inertia = np.empty((6, 6))
-    h = np.empty(6)
     for j in range(poses.shape[0]):
-        if modal is not None:
-            if modal[0][j, 0] > 0:
-                continue                  # modal bodies: _modal_invariants below
-        rigid_inertia_in_frame_into(poses[j], body_mass[j], body_com[j],
-                                    body_rotational_inertia[j], inertia)
-        matvec6_into(inertia, V[j], h)
+        if model.modal_index[j, 0] > 0:
+            continue                  # modal bodies: _modal_invariants below
+        rigid_inertia_in_frame_into(poses[j], model.body_mass[j], model.body_com[j],
+                                    model.body_rotational_inertia[j], inertia)
+        _spatial_twist_into(ws, j, twist)
+        matvec6_into(inertia, twist, h)
         for r in range(6):
             momentum[r] += h[r]
-            kinetic += 0.5 * V[j, r] * h[r]
+            kinetic += 0.5 * twist[r] * h[r]
+        com = model.body_com[j]
         for r in range(3):
-            first_moment[r] += body_mass[j] * (poses[j, r, 0] * body_com[j, 0]
-                                               + poses[j, r, 1] * body_com[j, 1]
-                                               + poses[j, r, 2] * body_com[j, 2] + poses[j, r, 3])
+            first_moment[r] += model.body_mass[j] * (poses[j, r, 0] * com[0]
+                                                     + poses[j, r, 1] * com[1]
+                                                     + poses[j, r, 2] * com[2] + poses[j, r, 3])
     elastic = 0.0
     for j in range(poses.shape[0]):
-        s = v_start[j]
-        for a in range(joint_dof[j]):
-            for b in range(joint_dof[j]):
-                elastic += 0.5 * q[s + a] * joint_stiffness[s + a, b] * q[s + b]
-    if modal is not None:
+        s = model.v_start[j]
+        for a in range(model.joint_dof[j]):
+            for b in range(model.joint_dof[j]):
+                elastic += 0.5 * q[s + a] * model.joint_stiffness[s + a, b] * q[s + b]
+    if model.has_modal:
         modal_momentum, modal_moment, modal_kinetic, modal_elastic = _modal_invariants(
-            modal[0], modal[3], modal[4], modal[5], modal[6], poses, V, q, dq)
+            model.modal_index, model.modal_point_scalars, model.modal_point_inertia,
+            model.modal_point_shapes, model.modal_stiffness, poses, ws.body_twist, q, dq)
         momentum += modal_momentum
         first_moment += modal_moment
         kinetic += modal_kinetic
         elastic += modal_elastic
+    gravity = model.gravity
     potential = -(gravity[0] * first_moment[0] + gravity[1] * first_moment[1]
                   + gravity[2] * first_moment[2])
     return momentum, first_moment, kinetic, potential, elastic
@@ -107,14 +120,13 @@ def system_invariants(parent, joint_kind, joint_placement, joint_basis, joint_of
 
 @numba.njit(cache=True)
 def _modal_invariants(modal_index, modal_point_scalars, modal_point_inertia, modal_point_shapes,
-                      modal_stiffness, poses, V, q, dq):
+                      modal_stiffness, poses, body_twists, q, dq):
     """Momentum (6,), first moment of mass (3,), kinetic and elastic energy of the modal bodies,
     from their generalized inertia (eq. 17), the sections' positions and the modal stiffness."""
     momentum = np.zeros(6)
     first_moment = np.zeros(3)
     kinetic = 0.0
     elastic = 0.0
-    eta = np.empty(6)
     zero = np.zeros(3)
     for j in range(modal_index.shape[0]):
         ne, start, first, count = modal_index[j]
@@ -122,7 +134,7 @@ def _modal_invariants(modal_index, modal_point_scalars, modal_point_inertia, mod
             continue
         r, dr = q[start:start + ne], dq[start:start + ne]
         elastic += 0.5 * r @ (np.ascontiguousarray(modal_stiffness[j, :ne, :ne]) @ r)
-        Ad_inv_twist_into(poses[j], V[j], eta)
+        eta = body_twists[j]
         scalars = modal_point_scalars[first:first + count]
         shapes = modal_point_shapes[first:first + count]
         M, Mc, m, _, _ = modal_terms(scalars, modal_point_inertia[first:first + count], shapes,
@@ -176,8 +188,10 @@ def invariants(model, state):
     """Spatial momentum, centre of mass, kinetic, potential and elastic energy; see
     :class:`Invariants`."""
     check_state_for(model, state)
-    momentum, first_moment, kinetic, potential, elastic = system_invariants(
-        *model.kernel_arrays, state.base_pose, state.base_twist, state.q, state.dq)
+    workspace = shared_workspace(model)
+    with workspace.lock:
+        momentum, first_moment, kinetic, potential, elastic = system_invariants(
+            model.data, workspace.data, state.base_pose, state.base_twist, state.q, state.dq)
     return Invariants(momentum, first_moment / model.total_mass, float(kinetic),
                       float(potential), float(elastic))
 

@@ -1,56 +1,43 @@
-"""Mixed, forward and inverse dynamics of a free-floating tree (the paper's Appendix 3)."""
+"""Mixed, forward and inverse dynamics of a free-floating tree (the paper's Appendix 3).
 
-from typing import NamedTuple
+Each call validates its inputs' types and shapes in Python and their values (finite numbers,
+an admissible ``imposed`` mask) in compiled code, where the check costs nanoseconds; only when
+that check fails does Python look again, to name the field. With a
+:class:`~softloco.dynamics.workspace.Workspace`, a call allocates nothing and returns views
+into it; without one, it runs in a workspace kept for the model and returns copies.
+"""
 
+import math
+
+import numba
 import numpy as np
 
 from softloco.dynamics.kernels import mixed_dynamics_kernel
+from softloco.dynamics.workspace import DynamicsResult, Workspace, shared_workspace
 from softloco.errors import SingularInertiaError, StateError, field_error
-from softloco.state import check_state_for
+from softloco.state import State, check_state_for
 from softloco.validation import as_float_array
 
 
-class DynamicsResult(NamedTuple):
-    """What one evaluation of the dynamics returns.
-
-    Attributes
-    ----------
-    base_acceleration : (6,) array
-        d eta_0/dt of the reference body, body frame, ``[m/s^2; rad/s^2]`` (the locomotion
-        acceleration of eq. 22).
-    joint_acceleration : (nv,) array
-        Joint accelerations: the imposed ones and those computed (eq. 71).
-    joint_torque : (nv,) array
-        Actuation torques (generalised forces, passive spring-dampers excluded): the imposed ones
-        and those computed (eq. 70).
-    body_wrench : (nb, 6) array
-        Wrench ``[N; N m]`` that each body's parent exerts on it through its joint, body frame,
-        about the body origin (the reaction torques of the paper's Fig. 6b). Row 0: the wrench
-        that drives an imposed base motion, zero for a free-floating base.
-    body_acceleration : (nb, 6) array
-        d eta_j/dt of every body, body frame.
-    body_pose : (nb, 4, 4) array
-        g_j of every body.
-    """
-
-    base_acceleration: np.ndarray
-    joint_acceleration: np.ndarray
-    joint_torque: np.ndarray
-    body_wrench: np.ndarray
-    body_acceleration: np.ndarray
-    body_pose: np.ndarray
+def _array(value, shape, field):
+    """``value`` as a C-contiguous float64 array of ``shape`` (as it is when it already is one:
+    its values are checked in compiled code), or a StateError naming ``field``."""
+    if (type(value) is np.ndarray and value.dtype == np.float64 and value.shape == shape
+            and value.flags.c_contiguous):
+        return value
+    return np.ascontiguousarray(as_float_array(value, shape, field, copy=False))
 
 
-def _vector_or_zero(value, n, field):
-    return np.zeros(n) if value is None else as_float_array(value, (n,), field, copy=False)
+def _vector_or_zero(value, zeros, field):
+    return zeros if value is None else _array(value, zeros.shape, field)
 
 
-#: the empty arrays the kernels read as "no external wrench" and "no added inertia"
+#: the empty arrays the kernels read as "no external wrench" and "no added inertia" (writable
+#: like the caller's arrays, so that both share one compiled specialisation; they have nothing
+#: to write into)
 NO_WRENCH = np.zeros((0, 6))
 NO_INERTIA = np.zeros((0, 6, 6))
 NO_MODAL_INERTIA = np.zeros((0, 0, 0))
-for _empty in (NO_WRENCH, NO_INERTIA, NO_MODAL_INERTIA):
-    _empty.setflags(write=False)
 
 
 def modal_inertia_or_none(model, added_modal_inertia):
@@ -58,16 +45,21 @@ def modal_inertia_or_none(model, added_modal_inertia):
     if added_modal_inertia is None:
         return NO_MODAL_INERTIA
     NE = model.modal_point_shapes.shape[3]
-    return as_float_array(added_modal_inertia, (model.nb, NE, 6 + NE), "added_modal_inertia",
-                          copy=False)
+    return _array(added_modal_inertia, (model.nb, NE, 6 + NE), "added_modal_inertia")
 
 
 def _imposed_mask(model, imposed):
-    if imposed is None:
-        return np.zeros(model.nv, dtype=np.bool_)
+    """``imposed`` checked to be a (nv,) bool array (its admissibility: compiled,
+    :func:`_admissible_mask`)."""
     mask = np.asarray(imposed)
     if mask.shape != (model.nv,) or mask.dtype != np.bool_:
         raise field_error(StateError, "imposed", imposed, f"must be a bool array of shape ({model.nv},)")
+    return mask
+
+
+def _check_mask(model, mask):
+    """Raise the StateError naming what makes ``mask`` inadmissible (modal coordinates imposed,
+    a multi-DoF joint imposed in part)."""
     for j in model.modal_bodies:
         start, count = model.modal_index[j, 1], model.modal_index[j, 0]
         if mask[start:start + count].any():
@@ -80,12 +72,57 @@ def _imposed_mask(model, imposed):
                 StateError, "imposed", mask[start:start + dof].tolist(),
                 f"joint {model.joint_name_of_body(j)!r} must be imposed or free as a whole",
             )
-    return mask
+
+
+@numba.njit(cache=True, inline="always")
+def _finite(array):
+    """True if every entry of ``array`` is finite (the sum of squares is, barring overflow)."""
+    total = 0.0
+    for value in array.ravel():
+        total += value * value
+    return math.isfinite(total)
+
+
+@numba.njit(cache=True, inline="always")
+def _admissible_mask(model, imposed):
+    """True unless ``imposed`` imposes a modal coordinate or part of a multi-DoF joint."""
+    for j in range(model.parent.shape[0]):
+        s, d = model.v_start[j], model.joint_dof[j]
+        for k in range(1, d):
+            if imposed[s + k] != imposed[s]:
+                return False
+        ne, start = model.modal_index[j, 0], model.modal_index[j, 1]
+        for k in range(ne):
+            if imposed[start + k]:
+                return False
+    return True
+
+
+#: what :func:`_checked_dynamics` found wrong with its inputs (0: nothing)
+_STATE_NOT_FINITE, _MASK_INADMISSIBLE, _INPUT_NOT_FINITE = 1, 2, 3
+
+
+@numba.njit(cache=True)
+def _checked_dynamics(model, ws, base_pose, base_twist, q, dq, imposed, ddq_imposed,
+                      tau_imposed, base_imposed, base_acceleration, wrench, added, added_modal):
+    """:func:`mixed_dynamics_kernel` with every output, after a compiled check of the inputs'
+    values; returns 0, or the code of what was wrong (nothing computed)."""
+    if not (_finite(base_pose) and _finite(base_twist) and _finite(q) and _finite(dq)):
+        return _STATE_NOT_FINITE
+    if not _admissible_mask(model, imposed):
+        return _MASK_INADMISSIBLE
+    if not (_finite(ddq_imposed) and _finite(tau_imposed) and _finite(base_acceleration)
+            and _finite(wrench) and _finite(added) and _finite(added_modal)):
+        return _INPUT_NOT_FINITE
+    mixed_dynamics_kernel(model, ws, base_pose, base_twist, q, dq, imposed, ddq_imposed,
+                          tau_imposed, base_imposed, base_acceleration, wrench, added,
+                          added_modal, True)
+    return 0
 
 
 def mixed_dynamics(model, state, imposed=None, joint_acceleration=None, joint_torque=None,
                    external_wrench=None, added_inertia=None, base_acceleration=None,
-                   added_modal_inertia=None):
+                   added_modal_inertia=None, workspace=None):
     """Solve the mixed dynamics: imposed joints get torques, free joints get accelerations.
 
     Parameters
@@ -116,6 +153,10 @@ def mixed_dynamics(model, state, imposed=None, joint_acceleration=None, joint_to
         count): row k of body j is ``[Mc_a[k] (6,), m_a[k] (NE,)]``, and the loads are
         ``-Mc_a eta_dot_j - m_a r_ddot`` on the modes and ``-Mc_a^T r_ddot`` on the body
         (what :func:`softloco.dynamics.points.project_point_loads` returns).
+    workspace : Workspace, optional
+        Work arrays made for ``model`` (:class:`~softloco.dynamics.workspace.Workspace`): the
+        call allocates nothing and returns ``workspace.result``, views that the next call with
+        this workspace overwrites. Without one, the result is the caller's own copy.
 
     Returns
     -------
@@ -123,37 +164,57 @@ def mixed_dynamics(model, state, imposed=None, joint_acceleration=None, joint_to
         The base (locomotion) acceleration, all joint accelerations and actuation torques, and
         the wrenches bodies transmit through their joints.
     """
-    check_state_for(model, state)
-    mask = _imposed_mask(model, imposed)
-    ddq = _vector_or_zero(joint_acceleration, model.nv, "joint_acceleration")
-    tau = _vector_or_zero(joint_torque, model.nv, "joint_torque")
+    if workspace is None:
+        shared = shared_workspace(model)
+        with shared.lock:
+            result = mixed_dynamics(model, state, imposed, joint_acceleration, joint_torque,
+                                    external_wrench, added_inertia, base_acceleration,
+                                    added_modal_inertia, workspace=shared)
+            return DynamicsResult(*(array.copy() for array in result))
+    if not isinstance(workspace, Workspace) or workspace.model is not model:
+        check_state_for(model, state)
+        raise field_error(StateError, "workspace", workspace,
+                          "must be a softloco Workspace made for this model (Workspace(model))")
+    if type(state) is not State or state.q.shape != (model.nv,):
+        check_state_for(model, state)
+    mask = workspace.free if imposed is None else _imposed_mask(model, imposed)
+    ddq = _vector_or_zero(joint_acceleration, workspace.zero_coordinates, "joint_acceleration")
+    tau = _vector_or_zero(joint_torque, workspace.zero_coordinates, "joint_torque")
     base_imposed = base_acceleration is not None
-    base_ddq = _vector_or_zero(base_acceleration, 6, "base_acceleration")
+    base_ddq = _vector_or_zero(base_acceleration, workspace.zero_twist, "base_acceleration")
     wrench = (NO_WRENCH if external_wrench is None
-              else as_float_array(external_wrench, (model.nb, 6), "external_wrench", copy=False))
+              else _array(external_wrench, (model.nb, 6), "external_wrench"))
     added = (NO_INERTIA if added_inertia is None
-             else as_float_array(added_inertia, (model.nb, 6, 6), "added_inertia", copy=False))
+             else _array(added_inertia, (model.nb, 6, 6), "added_inertia"))
+    modal = modal_inertia_or_none(model, added_modal_inertia)
     try:
-        return DynamicsResult(*mixed_dynamics_kernel(
-            *model.kernel_arrays, state.base_pose, state.base_twist, state.q, state.dq, mask,
-            ddq, tau, base_imposed, base_ddq, wrench, added,
-            modal_inertia_or_none(model, added_modal_inertia),
-        ))
+        code = _checked_dynamics(model.data, workspace.data, state.base_pose, state.base_twist,
+                                 state.q, state.dq, mask, ddq, tau, base_imposed, base_ddq,
+                                 wrench, added, modal)
     except SingularInertiaError as error:
         raise error.for_model(model) from None
+    if code == _STATE_NOT_FINITE:
+        state.check_finite()
+    elif code == _MASK_INADMISSIBLE:
+        _check_mask(model, mask)
+    elif code == _INPUT_NOT_FINITE:
+        for value, field in ((ddq, "joint_acceleration"), (tau, "joint_torque"),
+                             (base_ddq, "base_acceleration"), (wrench, "external_wrench"),
+                             (added, "added_inertia"), (modal, "added_modal_inertia")):
+            as_float_array(value, value.shape, field, copy=False)
+    return workspace.result
 
 
 def forward_dynamics(model, state, joint_torque=None, external_wrench=None, added_inertia=None,
-                     base_acceleration=None, added_modal_inertia=None):
+                     base_acceleration=None, added_modal_inertia=None, workspace=None):
     """Forward dynamics: every joint torque imposed; see :func:`mixed_dynamics` for arguments."""
-    return mixed_dynamics(model, state, imposed=None, joint_torque=joint_torque,
-                          external_wrench=external_wrench, added_inertia=added_inertia,
-                          base_acceleration=base_acceleration,
-                          added_modal_inertia=added_modal_inertia)
+    return mixed_dynamics(model, state, None, None, joint_torque, external_wrench,
+                          added_inertia, base_acceleration, added_modal_inertia, workspace)
 
 
 def inverse_dynamics(model, state, joint_acceleration=None, external_wrench=None,
-                     added_inertia=None, base_acceleration=None, added_modal_inertia=None):
+                     added_inertia=None, base_acceleration=None, added_modal_inertia=None,
+                     workspace=None):
     """Inverse dynamics: every joint acceleration imposed (modal coordinates stay free).
 
     For a free-floating system the base acceleration is still an output: the motion the
@@ -161,8 +222,6 @@ def inverse_dynamics(model, state, joint_acceleration=None, external_wrench=None
     ``base_acceleration`` given, this is the classical inverse dynamics of a moving-base tree.
     See :func:`mixed_dynamics` for arguments.
     """
-    return mixed_dynamics(model, state, imposed=model.joint_coordinates,
-                          joint_acceleration=joint_acceleration,
-                          external_wrench=external_wrench, added_inertia=added_inertia,
-                          base_acceleration=base_acceleration,
-                          added_modal_inertia=added_modal_inertia)
+    return mixed_dynamics(model, state, model.joint_coordinates, joint_acceleration, None,
+                          external_wrench, added_inertia, base_acceleration,
+                          added_modal_inertia, workspace)

@@ -195,21 +195,16 @@ def modal_terms(scalars, inertia, shapes, ne, stiffness, damping, r, dr, eta, gr
     return M, Mc, m, F, Q
 
 
-@numba.njit(cache=True)
-def modal_tip_motions(modal_index, modal_tip_shapes, modal_length, q, dq):
-    """Tip-section pose (nb, 4, 4), Jacobian (nb, 6, NE) and ``dJ/dt dr`` (nb, 6) of every
-    modal body in its floating frame (rows of rigid bodies are left unset)."""
-    nb = modal_index.shape[0]
-    NE = modal_tip_shapes.shape[3]
-    tip_h = np.empty((nb, 4, 4))
-    tip_J = np.zeros((nb, 6, NE))
-    tip_J_dot_dr = np.empty((nb, 6))
-    work = np.empty((7, 3))
-    for j in range(nb):
+@numba.njit(cache=True, inline="always")
+def modal_tip_motions_into(modal_index, modal_tip_shapes, modal_length, q, dq, tip_h, tip_J,
+                           tip_J_dot_dr, work):
+    """Write the tip-section pose (nb, 4, 4), Jacobian (nb, 6, NE) and ``dJ/dt dr`` (nb, 6) of
+    every modal body in its floating frame (rows of rigid bodies are left as they are);
+    ``work`` is (7, 3) scratch."""
+    for j in range(modal_index.shape[0]):
         ne, start = modal_index[j, 0], modal_index[j, 1]
         if ne == 0:
             continue
         section_motion_into(modal_length[j], modal_tip_shapes[j, 0], modal_tip_shapes[j, 1], ne,
                             q[start:start + ne], dq[start:start + ne], tip_h[j], tip_J[j],
                             tip_J_dot_dr[j], work)
-    return tip_h, tip_J, tip_J_dot_dr

@@ -15,7 +15,9 @@ from softloco.dynamics.external import sum_loads
 from softloco.dynamics.kernels import mixed_dynamics_kernel
 from softloco.dynamics.kinematics import body_motion
 from softloco.dynamics.mixed import NO_INERTIA, NO_MODAL_INERTIA, NO_WRENCH
+from softloco.dynamics.workspace import Workspace, shared_workspace
 from softloco.errors import SingularInertiaError, SoftlocoError, StateError, field_error
+from softloco.model.data import model_data
 from softloco.state import State
 from softloco.validation import as_float_array, as_rigid_transform
 
@@ -25,7 +27,9 @@ def _load_wrench(model, t, base_pose, q, dq, loads):
     and added modal inertias (empty arrays and zeros without any)."""
     if not loads:
         return NO_WRENCH, NO_INERTIA, np.zeros(model.nv), NO_MODAL_INERTIA
-    poses, twists, _ = body_motion(model.kinematics_arrays, base_pose, np.zeros(6), q, dq)
+    workspace = shared_workspace(model)
+    with workspace.lock:
+        poses, twists, _ = body_motion(model.data, workspace.data, base_pose, np.zeros(6), q, dq)
     wrench, added, force, modal = sum_loads(loads, t, model, poses, twists, q, dq)
     return (NO_WRENCH if wrench is None else wrench, NO_INERTIA if added is None else added,
             force, NO_MODAL_INERTIA if modal is None else modal)
@@ -42,13 +46,14 @@ def holding_torque(model, q, dq=None, base_pose=None, loads=(), load_factor=1.0,
     ddq = np.zeros(nv) if joint_acceleration is None else joint_acceleration
     base_pose = np.eye(4) if base_pose is None else base_pose
     wrench, added, force, modal = _load_wrench(model, 0.0, base_pose, q, dq, loads)
-    arrays = model.kernel_arrays_with_gravity(load_factor * model.gravity)
-    _, _, tau, _, _, _ = mixed_dynamics_kernel(
-        *arrays, base_pose, np.zeros(6), q, dq, model.joint_coordinates, ddq, load_factor * force,
-        True, np.zeros(6), load_factor * wrench, added, modal,
+    workspace = Workspace(model)
+    mixed_dynamics_kernel(
+        model_data(model, gravity=load_factor * model.gravity), workspace.data, base_pose,
+        np.zeros(6), q, dq, model.joint_coordinates, ddq, load_factor * force, True, np.zeros(6),
+        load_factor * wrench, added, modal, False,
     )
     # the loads' generalized forces act on the coordinates too: the actuation holds the rest
-    return tau - load_factor * force
+    return workspace.result.joint_torque - load_factor * force
 
 
 @dataclass(frozen=True)
@@ -206,16 +211,17 @@ def _modal_linearization(model, q, base_pose, loads, base, step):
     nv = model.nv
     wrench, added, force, modal = _load_wrench(model, 0.0, base_pose, q, np.zeros(nv), loads)
     free = np.zeros(nv, dtype=np.bool_)
+    workspace = Workspace(model)
 
     def accelerations(q_, dq_, tau):
         try:
-            _, ddq, _, _, _, _ = mixed_dynamics_kernel(
-                *model.kernel_arrays, base_pose, np.zeros(6), q_, dq_, free, np.zeros(nv),
-                tau + force, base == "fixed", np.zeros(6), wrench, added, modal,
+            mixed_dynamics_kernel(
+                model.data, workspace.data, base_pose, np.zeros(6), q_, dq_, free, np.zeros(nv),
+                tau + force, base == "fixed", np.zeros(6), wrench, added, modal, False,
             )
         except SingularInertiaError as error:
             raise error.for_model(model) from None
-        return ddq
+        return workspace.result.joint_acceleration.copy()
 
     zero = np.zeros(nv)
     bias = accelerations(q, zero, zero)
@@ -241,14 +247,15 @@ def _mass_matrix(model, q, base_pose, base):
     """
     nv = model.nv
     size = 6 + nv
+    workspace = Workspace(model)
 
     def generalized_force(acceleration):
-        _, _, tau, wrench, _, _ = mixed_dynamics_kernel(
-            *model.kernel_arrays, base_pose, np.zeros(6), q, np.zeros(nv),
+        mixed_dynamics_kernel(
+            model.data, workspace.data, base_pose, np.zeros(6), q, np.zeros(nv),
             np.ones(nv, dtype=np.bool_), acceleration[6:], np.zeros(nv), True, acceleration[:6],
-            NO_WRENCH, NO_INERTIA, NO_MODAL_INERTIA,
+            NO_WRENCH, NO_INERTIA, NO_MODAL_INERTIA, False,
         )
-        return np.concatenate((wrench[0], tau))
+        return np.concatenate((workspace.result.body_wrench[0], workspace.result.joint_torque))
 
     bias = generalized_force(np.zeros(size))
     full = np.column_stack([generalized_force(unit) - bias for unit in np.eye(size)])

@@ -139,15 +139,14 @@ def _sample(system, anchor, value, index, samples, records):
     twist = value[6:12]
     q_eff, dq_eff, base_acc, ddq, tau, body_wrench, _, _ = evaluate(
         system, samples.times[index], pose, twist, value[Q_START:Q_START + nq],
-        value[Q_START + nq:])
-    momentum, kinetic, potential, elastic = energies(system, pose, twist, q_eff,
-                                                     dq_eff)
-    records.base_acceleration[index] = base_acc
+        value[Q_START + nq:], True)
+    records.base_acceleration[index] = base_acc      # (views into the workspace: copied now)
     records.q[index] = q_eff
     records.dq[index] = dq_eff
     records.ddq[index] = ddq
     records.joint_torque[index] = tau
     records.body_wrench[index] = body_wrench
+    momentum, kinetic, potential, elastic = energies(system, pose, twist, q_eff, dq_eff)
     records.spatial_momentum[index] = momentum
     records.kinetic_energy[index] = kinetic
     records.potential_energy[index] = potential

@@ -12,6 +12,7 @@ import numpy as np
 
 from softloco.dynamics.kinematics import body_motion
 from softloco.dynamics.points import new_point_motion
+from softloco.dynamics.workspace import Workspace
 from softloco.errors import (
     FlowDomainError,
     OutputError,
@@ -53,6 +54,7 @@ from softloco.integrate.tableaus import METHOD_RADAU, METHODS, ORDERS, tableau
 from softloco.integrate.trajectory import Statistics, Trajectory
 from softloco.io.results import check_output, write_checkpoint
 from softloco.loads.points import compile_point_loads, flow_domain_error, new_point_scratch
+from softloco.model.data import model_arrays
 from softloco.model.model import Model
 from softloco.state import State, check_state_for
 from softloco.validation import as_flag, as_number, check_allocation
@@ -215,7 +217,7 @@ def _progress_bar(progress, duration):
 def _fingerprint(model, compiled, state, duration, sample_times, settings, fixed_base, loads):
     """sha256 of everything that determines a run (to check that a resume continues it)."""
     digest = hashlib.sha256()
-    for array in _flat_arrays((model.kernel_arrays, compiled.table, state.base_pose,
+    for array in _flat_arrays((tuple(model_arrays(model).values()), compiled.table, state.base_pose,
                                state.base_twist, state.q, state.dq, sample_times, settings.atol,
                                settings.strain_length)):
         digest.update(np.ascontiguousarray(array).tobytes())
@@ -293,8 +295,9 @@ class _Run:
 
     def _report(self, i, reporting):
         r = self.records                 # a sample of the run: a valid state, not checked again
-        poses, twists, _ = body_motion(self.model.kinematics_arrays, self.samples.pose[i],
-                                       self.samples.y[i, 6:12], r.q[i], r.dq[i])
+        poses, twists, _ = body_motion(self.model.data, self.system.workspace,
+                                       self.samples.pose[i], self.samples.y[i, 6:12], r.q[i],
+                                       r.dq[i])
         for load in reporting:
             values = load.report(self.samples.times[i], self.model, poses, twists, r.q[i],
                                  r.dq[i])
@@ -411,7 +414,7 @@ def simulate(model, initial_state, duration, *, method="dop853", rtol=1e-6, atol
     point_loads, python_loads, point_rows = compile_point_loads(model, loads)
     python = PythonInputs(model, compiled.python_laws, compiled.python_torques, python_loads)
     points = model.point_table
-    system = RunSystem(model.kernel_arrays, model.kinematics_arrays, points, model.modal_index,
+    system = RunSystem(model.data, Workspace(model).data, points, model.modal_index,
                        np.asarray(model.gravity, dtype=float), point_loads,
                        new_point_motion(points), new_point_scratch(points.body.shape[0]),
                        compiled.table, compiled.imposed, bool(fixed_base),

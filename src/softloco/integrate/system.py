@@ -36,8 +36,8 @@ from typing import NamedTuple
 import numba
 import numpy as np
 
-from softloco.dynamics.kernels import mixed_dynamics_kernel
-from softloco.dynamics.kinematics import body_motion, system_invariants
+from softloco.dynamics.kernels import dynamics_passes, kinematics_pass
+from softloco.dynamics.kinematics import system_invariants
 from softloco.errors import StateError, field_error
 from softloco.integrate.laws import (
     apply_motions,
@@ -57,8 +57,8 @@ Q_START = 12
 class RunSystem(NamedTuple):
     """The compiled inputs of one run (everything the right-hand side reads).
 
-    kernel : tuple          ``model.kernel_arrays`` (what the dynamics kernel reads).
-    kinematics : tuple      ``model.kinematics_arrays`` (what the kinematics kernel reads).
+    model : ModelData       ``model.data`` (what the dynamics kernels read).
+    workspace : WorkspaceData  the dynamics' work arrays (``Workspace(model).data``).
     points : PointTable     ``model.point_table``.
     modal_index : (nb, 4)   ``model.modal_index``.
     gravity : (3,)          ``model.gravity`` (m/s^2, world).
@@ -73,8 +73,8 @@ class RunSystem(NamedTuple):
     nq, nv : int            joint coordinate and velocity counts.
     """
 
-    kernel: tuple
-    kinematics: tuple
+    model: object
+    workspace: object
     points: tuple
     modal_index: np.ndarray
     gravity: np.ndarray
@@ -192,7 +192,7 @@ def _loads(system, t, base_pose, base_twist, q, dq, tau):
     point_loads = system.point_loads.kind.shape[0] > 0
     if not system.python_forces and not point_loads:
         return np.zeros((0, 6)), np.zeros((0, 6, 6)), np.zeros((0, 0, 0))
-    poses, twists, _ = body_motion(system.kinematics, base_pose, base_twist, q, dq)
+    poses, twists = system.workspace.body_pose, system.workspace.body_twist
     nb, NE = poses.shape[0], system.points.shapes.shape[3]
     wrench = np.zeros((nb, 6))
     added = np.zeros((nb, 6, 6))
@@ -203,9 +203,9 @@ def _loads(system, t, base_pose, base_twist, q, dq, tau):
                              system.gravity, t, poses, twists, q, dq, system.motion,
                              system.scratch, wrench, added, force, modal)
         tau += force
-    if system.python_forces:
+    if system.python_forces:        # copies: a Python load may keep what it is given
         python_wrench, python_added, extra, python_modal = _call_python_forces(
-            t, poses, twists, base_pose, base_twist, q, dq)
+            t, poses.copy(), twists.copy(), base_pose, base_twist, q, dq)
         tau += extra
         _add_into(wrench, python_wrench)
         _add_into(added, python_added)
@@ -214,19 +214,24 @@ def _loads(system, t, base_pose, base_twist, q, dq, tau):
 
 
 @numba.njit(cache=True, inline="always")
-def evaluate(system, t, base_pose, base_twist, q, dq):
-    """All outputs of the mixed dynamics at one state, laws and loads applied.
+def evaluate(system, t, base_pose, base_twist, q, dq, full_outputs):
+    """All outputs of the mixed dynamics at one state, laws and loads applied: the kinematics
+    pass, the loads on the poses and twists it wrote, then the dynamics passes
+    (:mod:`softloco.dynamics.kernels`).
 
-    Returns ``q, dq`` (imposed coordinates from their laws) and the outputs of
-    :func:`~softloco.dynamics.kernels.mixed_dynamics_kernel`: base acceleration (6,), ddq (nv,),
-    actuation torques (nv,), interbody wrenches (nb, 6), body accelerations (nb, 6), poses.
+    Returns ``q, dq`` (imposed coordinates from their laws) and views into the workspace: base
+    acceleration (6,), ddq (nv,), actuation torques (nv,), interbody wrenches (nb, 6), body
+    accelerations (nb, 6), poses (nb, 4, 4) (the wrenches and body accelerations only with
+    ``full_outputs``). The next evaluation overwrites the views.
     """
     q_eff, dq_eff, ddq_imposed, tau = joint_inputs(system, t, q, dq)
+    ws = system.workspace
+    kinematics_pass(system.model, ws, base_pose, base_twist, q_eff, dq_eff)
     wrench, added, modal = _loads(system, t, base_pose, base_twist, q_eff, dq_eff, tau)
-    base_acc, ddq, tau_out, body_wrench, body_acc, poses = mixed_dynamics_kernel(
-        *system.kernel, base_pose, base_twist, q_eff, dq_eff, system.imposed, ddq_imposed, tau,
-        system.fixed_base, np.zeros(6), wrench, added, modal)
-    return q_eff, dq_eff, base_acc, ddq, tau_out, body_wrench, body_acc, poses
+    dynamics_passes(system.model, ws, q_eff, dq_eff, system.imposed, ddq_imposed, tau,
+                    system.fixed_base, np.zeros(6), wrench, added, modal, full_outputs)
+    return (q_eff, dq_eff, ws.base_acceleration, ws.ddq, ws.tau, ws.body_wrench,
+            ws.body_acceleration, ws.body_pose)
 
 
 @numba.njit(cache=True)
@@ -244,7 +249,7 @@ def derivative(system, t, anchor, y, out):
     theta, twist = y[0:6], y[6:12]
     pose = chart_pose(anchor, theta)
     q_eff, dq_eff, base_acc, ddq, _, _, _, _ = evaluate(
-        system, t, pose, twist, y[Q_START:Q_START + nq], y[Q_START + nq:])
+        system, t, pose, twist, y[Q_START:Q_START + nq], y[Q_START + nq:], False)
     out[0:6] = tangent_se3_inv(theta) @ twist
     out[6:12] = base_acc
     out[Q_START:Q_START + nq] = dq_eff
@@ -255,6 +260,6 @@ def derivative(system, t, anchor, y, out):
 def energies(system, base_pose, base_twist, q, dq):
     """Spatial momentum (6,) world frame, kinetic, gravitational and elastic energy (J) of
     :func:`~softloco.dynamics.kinematics.system_invariants` (modal bodies included)."""
-    momentum, _, kinetic, potential, elastic = system_invariants(*system.kernel, base_pose,
-                                                                 base_twist, q, dq)
+    momentum, _, kinetic, potential, elastic = system_invariants(
+        system.model, system.workspace, base_pose, base_twist, q, dq)
     return momentum, kinetic, potential, elastic

@@ -3,9 +3,8 @@
 import numpy as np
 
 from softloco.errors import ModelError, field_error
+from softloco.model.data import model_data
 from softloco.model.points import compile_point_table
-
-_GRAVITY = 13  # index of gravity in Model.kernel_arrays
 
 
 class Model:
@@ -105,18 +104,6 @@ class Model:
                 start = int(self.v_start[j] + dof)
                 self._blocks[f"{body_names[j]}.modes"] = slice(start, start + int(modal_dof[j]))
         self.joint_names = tuple(self._blocks)
-        #: the model arrays in the order the compiled kernels take them
-        #: None without modal bodies (the kernels then compile their modal branches away)
-        self.modal_arrays = None if not modal_bodies else (
-            self.modal_index, self.modal_tip_shapes, self.modal_length, self.modal_point_scalars,
-            self.modal_point_inertia, self.modal_point_shapes, self.modal_stiffness,
-            self.modal_damping,
-        )
-        self.kinematics_arrays = (
-            self.parent, self.joint_kind, self.joint_placement, self.joint_basis,
-            self.joint_offset, self.joint_dof, self.v_start, self.modal_arrays,
-        )
-        self.kernel_arrays = self._kernel_arrays()
         self.joint_coordinates = np.ones(self.nv, dtype=np.bool_)
         for j, body in modal_bodies.items():
             start = self.v_start[j] + joint_dof[j]
@@ -124,9 +111,27 @@ class Model:
         self.multi_dof_bodies = tuple(int(j) for j in np.flatnonzero(joint_dof > 1))
         self.point_table, self.point_sets = compile_point_table(
             point_sets, self.body_index, self.modal_point_shapes.shape[3])
-        for array in (*self.kernel_arrays, *(self.modal_arrays or ()), body_inertia):
-            if isinstance(array, np.ndarray):
-                array.setflags(write=False)
+        for name in ("parent", "joint_kind", "joint_placement", "joint_basis", "joint_offset",
+                     "joint_dof", "v_start", "joint_stiffness", "joint_damping", "body_mass",
+                     "body_com", "body_rotational_inertia", "gravity", "modal_index",
+                     "modal_tip_shapes", "modal_length", "modal_point_scalars",
+                     "modal_point_inertia", "modal_point_shapes", "modal_stiffness",
+                     "modal_damping", "body_inertia"):
+            getattr(self, name).setflags(write=False)
+        self._data = None
+
+    @property
+    def data(self):
+        """The :class:`~softloco.model.data.ModelData` the compiled kernels read (built on first
+        use; not pickled)."""
+        if self._data is None:
+            self._data = model_data(self)
+        return self._data
+
+    def __getstate__(self):
+        state = dict(self.__dict__)
+        state["_data"] = None                 # a compiled structure: rebuilt on first use
+        return state
 
 
     @property
@@ -140,18 +145,6 @@ class Model:
         except ValueError:
             raise field_error(ModelError, "body name", name,
                               f"not in {list(self.body_names)}") from None
-
-    def _kernel_arrays(self):
-        return self.kinematics_arrays + (
-            self.joint_stiffness, self.joint_damping, self.body_mass, self.body_com,
-            self.body_rotational_inertia, self.gravity,
-        )
-
-    def kernel_arrays_with_gravity(self, gravity):
-        """``kernel_arrays`` with another gravity vector (3,) (load continuation, mass matrix)."""
-        arrays = list(self.kernel_arrays)
-        arrays[_GRAVITY] = np.asarray(gravity, dtype=float)
-        return tuple(arrays)
 
     def _pack_modal(self, modal_dof):
         """Flat arrays of the modal bodies (see :mod:`softloco.dynamics.modal`)."""

@@ -29,8 +29,6 @@ from fractions import Fraction
 import numba
 import numpy as np
 
-from softloco.spatial.action import ad_twist_into
-
 # ---------------------------------------------------------------------------------------------
 # Coefficient series
 # ---------------------------------------------------------------------------------------------
@@ -108,7 +106,7 @@ def _series_table(n):
 _SERIES = _series_table(_N_SERIES)
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def _horner(row, y):
     """Sum of the series ``row`` of _SERIES at y (Horner, highest power first)."""
     r = 0.0
@@ -117,15 +115,25 @@ def _horner(row, y):
     return r
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
+def _trig(y):
+    """(t, sin t, cos t, sin t/2) at y = t^2: what the closed forms below take."""
+    t = math.sqrt(y)
+    return t, math.sin(t), math.cos(t), math.sin(0.5 * t)
+
+
+@numba.njit(cache=True, inline="always")
+def _abc_closed(y, t, s, c, sh):
+    return s / t, 2.0 * sh * sh / y, (t - s) / (y * t)
+
+
+@numba.njit(cache=True, inline="always")
 def _coef_abc(y):
     """(A, B, C) = (sin t / t, (1 - cos t) / t^2, (t - sin t) / t^3) at y = t^2."""
     if y < _Y_SERIES:
         return _horner(_A, y), _horner(_B, y), _horner(_C, y)
-    t = math.sqrt(y)
-    s = math.sin(t)
-    sh = math.sin(0.5 * t)
-    return s / t, 2.0 * sh * sh / y, (t - s) / (y * t)
+    t, s, c, sh = _trig(y)
+    return _abc_closed(y, t, s, c, sh)
 
 
 @numba.njit(cache=True)
@@ -138,15 +146,17 @@ def _coef_d(y):
     return (1.0 - h * math.cos(h) / math.sin(h)) / y
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def _coef_tangent(y):
     """(a1, a2, a3, a4) of T = I + a1 ad + a2 ad^2 + a3 ad^3 + a4 ad^4 at y = t^2."""
     if y < _Y_SERIES:
         return _horner(_A1, y), _horner(_A2, y), _horner(_A3, y), _horner(_A4, y)
-    t = math.sqrt(y)
-    s = math.sin(t)
-    c = math.cos(t)
-    sh = math.sin(0.5 * t)
+    t, s, c, sh = _trig(y)
+    return _tangent_closed(y, t, s, c, sh)
+
+
+@numba.njit(cache=True, inline="always")
+def _tangent_closed(y, t, s, c, sh):
     omc2 = 4.0 * sh * sh  # 2 (1 - cos t), without cancellation
     a1 = -(2.0 * omc2 - t * s) / (2.0 * y)
     a2 = (4.0 * t - 5.0 * s + t * c) / (2.0 * y * t)
@@ -155,15 +165,17 @@ def _coef_tangent(y):
     return a1, a2, a3, a4
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def _coef_tangent_dy(y):
     """(b1, b2, b3, b4) = d(a1, a2, a3, a4)/dy at y = t^2 (note b1 = y b3, b2 = y b4)."""
     if y < _Y_SERIES:
         return _horner(_B1, y), _horner(_B2, y), _horner(_B3, y), _horner(_B4, y)
-    t = math.sqrt(y)
-    s = math.sin(t)
-    c = math.cos(t)
-    sh = math.sin(0.5 * t)
+    t, s, c, sh = _trig(y)
+    return _tangent_dy_closed(y, t, s, c, sh)
+
+
+@numba.njit(cache=True, inline="always")
+def _tangent_dy_closed(y, t, s, c, sh):
     # d a_k/dt / (2 t): a1' and a3' share the numerator 8 - 8 cos t - 5 t sin t + t^2 cos t,
     # a2' and a4' share -8 t + 15 sin t - 7 t cos t - t^2 sin t.
     n13 = 16.0 * sh * sh - 5.0 * t * s + y * c
@@ -171,6 +183,19 @@ def _coef_tangent_dy(y):
     b3 = n13 / (4.0 * y * y * y)
     b4 = n24 / (4.0 * y * y * y * t)
     return y * b3, y * b4, b3, b4
+
+
+@numba.njit(cache=True, inline="always")
+def exponential_coefficients(y):
+    """``(A, B, C), (a1, a2, a3, a4), (b1, b2, b3, b4)`` of :func:`_coef_abc`,
+    :func:`_coef_tangent` and :func:`_coef_tangent_dy` at y = t^2, from one evaluation of the
+    sines and cosine: what an exponential joint needs (its pose, motion subspace and the
+    subspace's rate)."""
+    if y < _Y_SERIES:
+        return _coef_abc(y), _coef_tangent(y), _coef_tangent_dy(y)
+    t, s, c, sh = _trig(y)
+    return (_abc_closed(y, t, s, c, sh), _tangent_closed(y, t, s, c, sh),
+            _tangent_dy_closed(y, t, s, c, sh))
 
 
 @numba.njit(cache=True)
@@ -657,9 +682,16 @@ def tangent_se3_dot(xi, xi_dot):
 def exp_se3_into(xi, out):
     """out (4, 4) = exp_se3(xi) for a twist xi (6,), without allocating: R = I + A W + B W^2,
     p = (I + B W + C W^2) v with W = hat3(w) and (W^2)_ij = w_i w_j - |w|^2 delta_ij."""
+    exp_se3_with_into(xi, _coef_abc(xi[3] * xi[3] + xi[4] * xi[4] + xi[5] * xi[5]), out)
+
+
+@numba.njit(cache=True, inline="always")
+def exp_se3_with_into(xi, abc, out):
+    """:func:`exp_se3_into` with its coefficients ``abc = (A, B, C)`` given
+    (:func:`exponential_coefficients`)."""
+    A, B, C = abc
     w0, w1, w2 = xi[3], xi[4], xi[5]
     y = w0 * w0 + w1 * w1 + w2 * w2
-    A, B, C = _coef_abc(y)
     w = (w0, w1, w2)
     W = ((0.0, -w2, w1), (w2, 0.0, -w0), (-w1, w0, 0.0))
     for i in range(3):
@@ -674,49 +706,132 @@ def exp_se3_into(xi, out):
     out[3, 3] = 1.0
 
 
+# ---------------------------------------------------------------------------------------------
+# The SE(3) tangent in 3x3 blocks: T(xi) = [[Tw, Q], [0, Tw]] for xi = [v; w]
+# ---------------------------------------------------------------------------------------------
+# With A = ad(xi) = [[W, V], [0, W]] (W, V the skew matrices of w, v), A^k = [[W^k, P_k],
+# [0, W^k]] and P_k = sum_i W^i V W^(k-1-i). By the identity a^ b^ = b a^T - (a.b) I and
+# W^3 = -y W (y = |w|^2): P_2 = v w^T + w v^T - 2 (v.w) I, P_3 = u w^T - w u^T - 3 (v.w) W with
+# u = w x v, and P_4 = -y P_2 - 2 (v.w) W^2. So T = I + a1 A + a2 A^2 + a3 A^3 + a4 A^4 has
+#   Tw = I + alpha W + beta W^2,  alpha = a1 - y a3,  beta = a2 - y a4,
+#   Q  = a1 V + beta P_2 + a3 P_3 - 2 a4 (v.w) W^2,
+# applied below to vectors with cross and dot products (no 6x6 matrix, no 3x3 product).
 @numba.njit(cache=True, inline="always")
-def tangent_se3_into(xi, x, out, work):
-    """out (6,) = tangent_se3(xi) @ x by four actions of ad(xi) on vectors (Horner:
-    ``x + A(a1 x + A(a2 x + A(a3 x + A a4 x)))``, A = ad(xi)), no 6x6 matrix. ``work`` is a
-    (2, 6) scratch; ``out`` must not be ``x``."""
-    a1, a2, a3, a4 = _coef_tangent(xi[3] * xi[3] + xi[4] * xi[4] + xi[5] * xi[5])
-    inner, outer = work[0], work[1]
-    for r in range(6):
-        inner[r] = a4 * x[r]
-    for coefficient in (a3, a2, a1):
-        ad_twist_into(xi, inner, outer)
-        for r in range(6):
-            inner[r] = coefficient * x[r] + outer[r]
-    ad_twist_into(xi, inner, outer)
-    for r in range(6):
-        out[r] = x[r] + outer[r]
+def _cross(a, b):
+    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
 
 
 @numba.njit(cache=True, inline="always")
-def tangent_se3_rate_into(xi, xi_dot, out, work):
-    """out (6,) = tangent_se3_dot(xi, xi_dot) @ xi_dot, the velocity-product term of an
-    exponential joint, by nine actions of ad on vectors. With A = ad(xi), D = ad(xi_dot),
-    u_k = A^k xi_dot and D xi_dot = 0:
-    ``y' (b1 u1 + b2 u2 + b3 u3 + b4 u4) + a2 D u1 + a3 (D u2 + A D u1)
-    + a4 (D u3 + A D u2 + A^2 D u1)``, y = |w|^2 and b_k = da_k/dy. ``work`` is (7, 6)."""
-    y = xi[3] * xi[3] + xi[4] * xi[4] + xi[5] * xi[5]
-    y_dot = 2.0 * (xi[3] * xi_dot[3] + xi[4] * xi_dot[4] + xi[5] * xi_dot[5])
-    a1, a2, a3, a4 = _coef_tangent(y)
-    b1, b2, b3, b4 = _coef_tangent_dy(y)
-    u1, u2, u3, u4, w1, w2, z = work[0], work[1], work[2], work[3], work[4], work[5], work[6]
-    ad_twist_into(xi, xi_dot, u1)
-    ad_twist_into(xi, u1, u2)
-    ad_twist_into(xi, u2, u3)
-    ad_twist_into(xi, u3, u4)
-    ad_twist_into(xi_dot, u1, w1)
-    ad_twist_into(xi_dot, u2, w2)
-    ad_twist_into(xi_dot, u3, out)                       # w3, held in out
-    for r in range(6):
-        u4[r] = y_dot * (b1 * u1[r] + b2 * u2[r] + b3 * u3[r] + b4 * u4[r]) \
-            + a2 * w1[r] + a3 * w2[r] + a4 * out[r]
-    ad_twist_into(xi, w1, z)                             # A (a3 w1 + a4 w2 + A a4 w1)
-    for r in range(6):
-        z[r] = a3 * w1[r] + a4 * w2[r] + a4 * z[r]
-    ad_twist_into(xi, z, out)
-    for r in range(6):
-        out[r] += u4[r]
+def _dot(a, b):
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+
+
+@numba.njit(cache=True, inline="always")
+def _rotation_block(alpha, beta, w, x):
+    """(I + alpha W + beta W^2) x (3-tuple), W the skew matrix of w."""
+    wx = _cross(w, x)
+    wwx = _cross(w, wx)
+    return (x[0] + alpha * wx[0] + beta * wwx[0], x[1] + alpha * wx[1] + beta * wwx[1],
+            x[2] + alpha * wx[2] + beta * wwx[2])
+
+
+@numba.njit(cache=True, inline="always")
+def _coupling_block(a1, beta, a3, a4, v, w, u, vw, y, x):
+    """Q x (3-tuple) for Q = a1 V + beta P_2 + a3 P_3 - 2 a4 (v.w) W^2 (see above)."""
+    vx, wx, ux = _dot(v, x), _dot(w, x), _dot(u, x)
+    v_cross, w_cross = _cross(v, x), _cross(w, x)
+    return (_coupling_row(0, a1, beta, a3, a4, v, w, u, vw, y, x, vx, wx, ux, v_cross, w_cross),
+            _coupling_row(1, a1, beta, a3, a4, v, w, u, vw, y, x, vx, wx, ux, v_cross, w_cross),
+            _coupling_row(2, a1, beta, a3, a4, v, w, u, vw, y, x, vx, wx, ux, v_cross, w_cross))
+
+
+@numba.njit(cache=True, inline="always")
+def _coupling_row(r, a1, beta, a3, a4, v, w, u, vw, y, x, vx, wx, ux, v_cross, w_cross):
+    P2 = v[r] * wx + w[r] * vx - 2.0 * vw * x[r]
+    P3 = u[r] * wx - w[r] * ux - 3.0 * vw * w_cross[r]
+    W2 = w[r] * wx - y * x[r]
+    return a1 * v_cross[r] + beta * P2 + a3 * P3 - 2.0 * a4 * vw * W2
+
+
+@numba.njit(cache=True, inline="always")
+def tangent_se3_columns_into(xi, a, B, d, out):
+    """out[:, k] (6, d) = tangent_se3(xi) @ B[:, k] for k < d, by the 3x3 blocks of T (above),
+    with ``a = (a1, .., a4)`` of :func:`exponential_coefficients`: the motion subspace
+    ``T(psi) B`` of an exponential joint, about 60 products per column after about 20 shared
+    ones."""
+    a1, a2, a3, a4 = a
+    v = (xi[0], xi[1], xi[2])
+    w = (xi[3], xi[4], xi[5])
+    y, vw = _dot(w, w), _dot(v, w)
+    u = _cross(w, v)
+    alpha, beta = a1 - y * a3, a2 - y * a4
+    for k in range(d):
+        bv = (B[0, k], B[1, k], B[2, k])
+        bw = (B[3, k], B[4, k], B[5, k])
+        top = _rotation_block(alpha, beta, w, bv)
+        coupling = _coupling_block(a1, beta, a3, a4, v, w, u, vw, y, bw)
+        bottom = _rotation_block(alpha, beta, w, bw)
+        for r in range(3):
+            out[r, k] = top[r] + coupling[r]
+            out[3 + r, k] = bottom[r]
+
+
+@numba.njit(cache=True, inline="always")
+def _rate_row(r, c, v, w, u, v_dot, w_dot, u_dot, vw, vw_dot, y, y_dot):
+    """Row r of the top block of (dT/dt) xi_dot, ``dTw/dt v_dot + dQ/dt w_dot``, by the
+    derivatives of the block forms above (x = w_dot: w_dot x x = 0)."""
+    a1, a3, a4, alpha, beta, alpha_dot, beta_dot, a1_dot, a3_dot, a4_dot = c
+    x = w_dot
+    wx, w_dot_x, vx, v_dot_x = _dot(w, x), _dot(w_dot, x), _dot(v, x), _dot(v_dot, x)
+    ux, u_dot_x = _dot(u, x), _dot(u_dot, x)
+    w_cross, v_cross, v_dot_cross = _cross(w, x), _cross(v, x), _cross(v_dot, x)
+    P2 = v[r] * wx + w[r] * vx - 2.0 * vw * x[r]
+    P2_dot = (v_dot[r] * wx + v[r] * w_dot_x + w_dot[r] * vx + w[r] * v_dot_x
+              - 2.0 * vw_dot * x[r])
+    P3 = u[r] * wx - w[r] * ux - 3.0 * vw * w_cross[r]
+    P3_dot = (u_dot[r] * wx + u[r] * w_dot_x - w_dot[r] * ux - w[r] * u_dot_x
+              - 3.0 * vw_dot * w_cross[r])
+    W2 = w[r] * wx - y * x[r]
+    W2_dot = w_dot[r] * wx + w[r] * w_dot_x - y_dot * x[r]
+    Q_dot_x = (a1_dot * v_cross[r] + a1 * v_dot_cross[r] + beta_dot * P2 + beta * P2_dot
+               + a3_dot * P3 + a3 * P3_dot - 2.0 * (a4_dot * vw + a4 * vw_dot) * W2
+               - 2.0 * a4 * vw * W2_dot)
+    return Q_dot_x
+
+
+@numba.njit(cache=True, inline="always")
+def _rotation_block_rate(alpha, beta, alpha_dot, beta_dot, w, w_dot, x):
+    """(dTw/dt) x (3-tuple): alpha' W x + alpha W' x + beta' W^2 x + beta (W' W + W W') x."""
+    wx, w_dot_x = _cross(w, x), _cross(w_dot, x)
+    wwx, w_dot_wx, w_w_dot_x = _cross(w, wx), _cross(w_dot, wx), _cross(w, w_dot_x)
+    return (alpha_dot * wx[0] + alpha * w_dot_x[0] + beta_dot * wwx[0]
+            + beta * (w_dot_wx[0] + w_w_dot_x[0]),
+            alpha_dot * wx[1] + alpha * w_dot_x[1] + beta_dot * wwx[1]
+            + beta * (w_dot_wx[1] + w_w_dot_x[1]),
+            alpha_dot * wx[2] + alpha * w_dot_x[2] + beta_dot * wwx[2]
+            + beta * (w_dot_wx[2] + w_w_dot_x[2]))
+
+
+@numba.njit(cache=True, inline="always")
+def tangent_se3_rate_blocks_into(xi, xi_dot, a, b, out):
+    """out (6,) = tangent_se3_dot(xi, xi_dot) @ xi_dot (:func:`tangent_se3_rate_into`) by the
+    time derivatives of the 3x3 blocks: ``[dTw/dt v_dot + dQ/dt w_dot; dTw/dt w_dot]``, with
+    ``a``, ``b`` of :func:`exponential_coefficients`."""
+    a1, a2, a3, a4 = a
+    b1, b2, b3, b4 = b
+    v, w = (xi[0], xi[1], xi[2]), (xi[3], xi[4], xi[5])
+    v_dot, w_dot = (xi_dot[0], xi_dot[1], xi_dot[2]), (xi_dot[3], xi_dot[4], xi_dot[5])
+    y, vw = _dot(w, w), _dot(v, w)
+    y_dot, vw_dot = 2.0 * _dot(w, w_dot), _dot(v_dot, w) + _dot(v, w_dot)
+    u = _cross(w, v)
+    u_dot_1, u_dot_2 = _cross(w_dot, v), _cross(w, v_dot)
+    u_dot = (u_dot_1[0] + u_dot_2[0], u_dot_1[1] + u_dot_2[1], u_dot_1[2] + u_dot_2[2])
+    alpha, beta = a1 - y * a3, a2 - y * a4
+    alpha_dot = y_dot * (b1 - a3 - y * b3)
+    beta_dot = y_dot * (b2 - a4 - y * b4)
+    c = (a1, a3, a4, alpha, beta, alpha_dot, beta_dot, b1 * y_dot, b3 * y_dot, b4 * y_dot)
+    top = _rotation_block_rate(alpha, beta, alpha_dot, beta_dot, w, w_dot, v_dot)
+    bottom = _rotation_block_rate(alpha, beta, alpha_dot, beta_dot, w, w_dot, w_dot)
+    for r in range(3):
+        out[r] = top[r] + _rate_row(r, c, v, w, u, v_dot, w_dot, u_dot, vw, vw_dot, y, y_dot)
+        out[3 + r] = bottom[r]
