@@ -42,14 +42,15 @@ from softloco.model.builder import ModelBuilder
 from softloco.model.inertia import RigidInertia
 from softloco.model.joints import FixedJoint, PrismaticJoint, RevoluteJoint
 
-__all__ = ["load_urdf", "loads_urdf", "rpy_to_matrix"]
+__all__ = ["load_urdf", "loads_urdf", "rpy_to_matrix", "urdf_builder"]
 
 _MOVING = ("revolute", "continuous", "prismatic")
 _UNSUPPORTED = ("floating", "planar")
 
 
-def load_urdf(path, gravity=(0.0, 0.0, -9.81), merge_fixed=True):
-    """Load a URDF file into a free-floating :class:`~softloco.model.Model`.
+def urdf_builder(path, gravity=(0.0, 0.0, -9.81), merge_fixed=True):
+    """A :class:`~softloco.model.ModelBuilder` holding the bodies, joints and merged-link
+    frames of a URDF file, to which more bodies and beams can be added before ``build()``.
 
     Parameters
     ----------
@@ -63,29 +64,46 @@ def load_urdf(path, gravity=(0.0, 0.0, -9.81), merge_fixed=True):
 
     Returns
     -------
-    Model
-        Body 0 is the root link; ``model.joint_names`` are the URDF names of the moving joints;
-        merged links are in ``model.frames``.
+    ModelBuilder
+        Its base is the root link; every link is a body or (merged) a frame of the builder, so
+        ``add_body(..., parent=link)`` and ``add_beam(..., parent=link, placement=...)`` attach
+        to any link, the placement being in that link's frame.
 
     Raises
     ------
     ModelError
         If the file cannot be read or parsed, or the robot description is invalid (see the
         module docstring). Joint ``<limit>`` and ``<dynamics>`` are ignored.
+
+    Example
+    -------
+    >>> builder = urdf_builder("robot.urdf")
+    >>> builder.add_beam("tail", Beam(...), parent="pelvis", placement=translation((0.1, 0, 0)))
+    >>> model = builder.build()
     """
     try:
         with open(os.fspath(path), "rb") as stream:
             data = stream.read()
     except (OSError, TypeError) as error:
         raise field_error(ModelError, "URDF path", path, f"cannot be read ({error})") from error
-    return _load(data, f"URDF file {os.fspath(path)!r}", gravity, merge_fixed)
+    return _builder(data, f"URDF file {os.fspath(path)!r}", gravity, merge_fixed)
+
+
+def load_urdf(path, gravity=(0.0, 0.0, -9.81), merge_fixed=True):
+    """Load a URDF file into a free-floating :class:`~softloco.model.Model`:
+    ``urdf_builder(path, gravity, merge_fixed).build()`` (see :func:`urdf_builder`).
+
+    Body 0 is the root link; ``model.joint_names`` are the URDF names of the moving joints;
+    merged links are in ``model.frames``.
+    """
+    return urdf_builder(path, gravity, merge_fixed).build()
 
 
 def loads_urdf(text, gravity=(0.0, 0.0, -9.81), merge_fixed=True):
     """Load a URDF description given as a string (or bytes) of XML; see :func:`load_urdf`."""
     if not isinstance(text, str | bytes):
         raise field_error(ModelError, "URDF text", text, "must be a str or bytes of XML")
-    return _load(text, "URDF text", gravity, merge_fixed)
+    return _builder(text, "URDF text", gravity, merge_fixed).build()
 
 
 def rpy_to_matrix(rpy):
@@ -270,7 +288,8 @@ def _parse_tree(root):
     return links, roots[0], children
 
 
-def _load(data, source, gravity, merge_fixed):
+def _builder(data, source, gravity, merge_fixed):
+    """The :class:`ModelBuilder` of the URDF XML ``data``; ``source`` names it in errors."""
     try:
         root = ET.fromstring(data)
     except ET.ParseError as error:
@@ -320,7 +339,7 @@ def _load(data, source, gravity, merge_fixed):
                              joint_name=joint_name)
     for name, body, placement in frames:
         builder.add_frame(name, body, placement)
-    return builder.build()
+    return builder
 
 
 def _moved(inertia, pose):

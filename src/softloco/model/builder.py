@@ -113,7 +113,8 @@ class ModelBuilder:
         name : str
             Unique body name.
         parent : str
-            Name of a body already added.
+            Name of a body already added, of a beam (the body hangs at its tip) or of a frame
+            (:meth:`add_frame`: ``placement`` is then relative to the frame).
         joint : Joint
             From :func:`FixedJoint`, :func:`RevoluteJoint`, :func:`PrismaticJoint`,
             :func:`ExponentialJoint`.
@@ -138,6 +139,7 @@ class ModelBuilder:
         joint_name = name if joint_name is None else joint_name
         if not isinstance(joint_name, str) or not joint_name or joint_name in self._joint_names:
             raise field_error(ModelError, "joint_name", joint_name, "must be a new non-empty string")
+        parent, placement = self._frame_parent(parent, placement)
         if parent in self._beams:
             parent, joint, placement = self._beam_tip(parent, joint, placement, joint_name)
         if parent not in self._names:
@@ -177,7 +179,8 @@ class ModelBuilder:
             joints ``name.strain[k]``; floating-frame: one modal body ``name``.
         beam : softloco.bodies.Beam
         parent : str, optional
-            Body (or beam, meaning its tip) to which the beam's root is clamped. ``None`` makes
+            Body (or beam, meaning its tip, or frame, the placement then relative to it) to
+            which the beam's root is clamped. ``None`` makes
             the beam's first segment the free-floating reference body (the beam must then be
             the first thing added): the root is a free end.
         placement : (4, 4) array, optional
@@ -198,12 +201,23 @@ class ModelBuilder:
                               "must be GeometricallyExact(...) or FloatingFrame(...)")
         if name in self._beams or name in self._names:
             raise field_error(ModelError, "name", name, "is already used by a body or beam")
+        parent, placement = self._frame_parent(parent, placement)
         if parent is not None and parent in self._beams:
             parent, _, placement = self._beam_tip(parent, None, placement, name)
         layout = discretization.add_to(self, name, beam, parent, placement)
         if layout is not None:
             self._beams[name] = layout
         return name
+
+    def _frame_parent(self, parent, placement):
+        """``(parent, placement)`` with a frame as parent replaced by its body and the placement
+        (4, 4, relative to the frame; identity if None) by the one in that body's frame."""
+        if not isinstance(parent, str) or parent not in self._frames:
+            return parent, placement
+        body, frame = self._frames[parent]
+        relative = np.eye(4) if placement is None else as_rigid_transform(
+            placement, f"placement relative to frame {parent!r}", ModelError)
+        return body, frame @ relative
 
     def _beam_tip(self, beam_name, joint, placement, joint_name):
         """Parent body, joint and placement for something attached at a beam's tip (the beam's
