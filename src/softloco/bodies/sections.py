@@ -94,3 +94,70 @@ class CircularSection(EllipticSection):
 
     def __init__(self, radius):
         super().__init__(radius, radius)
+
+
+def _positive_size(value, field):
+    number = float(value) if isinstance(value, int | float) and not isinstance(value, bool) else None
+    if number is None or not np.isfinite(number) or number <= 0.0:
+        raise field_error(ModelError, field, value, "must be a finite number > 0")
+    return number
+
+
+@dataclass(frozen=True)
+class EllipticProfile:
+    """The size ``peak sqrt(1 - (X / length)^2)`` (m) at abscissae X (m, clipped to
+    [0, length]): the chord of an elliptic wing (eq. 36), a half-ellipse outline."""
+
+    peak: float
+    length: float
+
+    def __post_init__(self):
+        _positive_size(self.peak, "peak")
+        _positive_size(self.length, "length")
+
+    def __call__(self, X):
+        u = np.clip(np.asarray(X, dtype=float) / self.length, 0.0, 1.0)
+        return self.peak * np.sqrt(1.0 - u * u)
+
+
+@dataclass(frozen=True)
+class BluntProfile:
+    """A blunt-nosed body outline (m) at abscissae X (m) along a body of ``length``.
+
+    From ``nose_ratio * peak`` at X = 0 the size rises elliptically to ``peak`` at
+    ``peak_at * length``: ``peak sqrt(1 - (1 - nose_ratio^2) (1 - X / (peak_at length))^2)``;
+    then it runs linearly through the ``stations`` ``(at, ratio)``: ``ratio * peak`` at
+    ``at * length`` (``at`` increasing in (peak_at, 1]), and holds the last size beyond them.
+    """
+
+    length: float
+    peak: float
+    peak_at: float
+    nose_ratio: float
+    stations: tuple
+
+    def __post_init__(self):
+        _positive_size(self.length, "length")
+        _positive_size(self.peak, "peak")
+        _positive_size(self.nose_ratio, "nose_ratio")
+        if not 0.0 < _positive_size(self.peak_at, "peak_at") < 1.0:
+            raise field_error(ModelError, "peak_at", self.peak_at, "must be in (0, 1)")
+        try:
+            stations = np.array(self.stations, dtype=float)
+        except (TypeError, ValueError):
+            stations = np.zeros((0, 0))
+        at = stations[:, 0] if stations.ndim == 2 and stations.shape[1:] == (2,) else None
+        if at is None or at.size == 0 or not np.all(np.isfinite(stations)) \
+                or np.any(np.diff(np.concatenate(([self.peak_at], at))) <= 0) or at[-1] > 1.0:
+            raise field_error(ModelError, "stations", self.stations,
+                              "must be (at, ratio) pairs, at increasing in (peak_at, 1]")
+        object.__setattr__(self, "stations", tuple(map(tuple, stations.tolist())))
+
+    def __call__(self, X):
+        X = np.asarray(X, dtype=float)
+        x1 = self.peak_at * self.length
+        u = np.clip(X / x1, 0.0, 1.0)
+        rise = self.peak * np.sqrt(1.0 - (1.0 - self.nose_ratio**2) * (1.0 - u) ** 2)
+        at = [x1] + [a * self.length for a, _ in self.stations]
+        size = [self.peak] + [r * self.peak for _, r in self.stations]
+        return np.where(X <= x1, rise, np.interp(X, at, size))

@@ -242,6 +242,14 @@ class ModelBuilder:
         self._frames[name] = (body, placement)
         return name
 
+    def names(self):
+        """The names of the bodies, beams and frames added so far (the possible parents)."""
+        return (*(body.name for body in self._bodies), *self._beams, *self._frames)
+
+    def __contains__(self, name):
+        """Whether ``name`` is a body, a beam or a frame of the builder (a possible parent)."""
+        return name in self._names or name in self._beams or name in self._frames
+
     def _check_name(self, name):
         if not isinstance(name, str) or not name:
             raise field_error(ModelError, "name", name, "must be a non-empty string")

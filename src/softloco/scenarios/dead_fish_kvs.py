@@ -18,7 +18,7 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
-from softloco.bodies import Beam, EllipticSection, GeometricallyExact
+from softloco.bodies import Beam, BluntProfile, EllipticSection, GeometricallyExact
 from softloco.dynamics.kinematics import forward_kinematics
 from softloco.errors import ModelError, field_error
 from softloco.integrate import simulate
@@ -75,26 +75,25 @@ class FishParameters:
             raise field_error(ModelError, "peak_at, peduncle_at", (self.peak_at, self.peduncle_at),
                               "must satisfy 0 < peak_at < peduncle_at < 1")
 
-    def _rise(self, X, peak):
-        """Elliptic rise from ``nose_ratio`` peak at X = 0 (a blunt nose) to the peak."""
-        u = np.clip(X / (self.peak_at * self.length), 0.0, 1.0)
-        return peak * np.sqrt(1.0 - (1.0 - self.nose_ratio**2) * (1.0 - u) ** 2)
+    @property
+    def height_profile(self):
+        """The half-height b(X) (m) along a (the vertical) of the surrogate profile."""
+        return BluntProfile(self.length, self.peak_half_height, self.peak_at, self.nose_ratio,
+                            ((self.peduncle_at, self.peduncle_ratio), (1.0, self.fin_ratio)))
+
+    @property
+    def width_profile(self):
+        """The half-width a(X) (m) along n (lateral) of the surrogate profile."""
+        return BluntProfile(self.length, self.peak_half_width, self.peak_at, self.nose_ratio,
+                            ((1.0, self.tail_width_ratio),))
 
     def half_height(self, X):
-        """Half-height b(X) (m) along a (the vertical), of the surrogate profile."""
-        X = np.asarray(X, dtype=float)
-        l, peak = self.length, self.peak_half_height
-        x1, x2 = self.peak_at * l, self.peduncle_at * l
-        body = peak + (self.peduncle_ratio - 1.0) * peak * (X - x1) / (x2 - x1)
-        fin = peak * (self.peduncle_ratio + (self.fin_ratio - self.peduncle_ratio) * (X - x2) / (l - x2))
-        return np.where(X <= x1, self._rise(X, peak), np.where(X <= x2, body, fin))
+        """Half-height b(X) (m) at abscissae X (m), :attr:`height_profile`."""
+        return self.height_profile(X)
 
     def half_width(self, X):
-        """Half-width a(X) (m) along n (lateral), of the surrogate profile."""
-        X = np.asarray(X, dtype=float)
-        l, peak, x1 = self.length, self.peak_half_width, self.peak_at * self.length
-        taper = peak + (self.tail_width_ratio - 1.0) * peak * (X - x1) / (l - x1)
-        return np.where(X <= x1, self._rise(X, peak), taper)
+        """Half-width a(X) (m) at abscissae X (m), :attr:`width_profile`."""
+        return self.width_profile(X)
 
     def street(self, vortices=True):
         """The Karman vortex street of eq. 38, or (``vortices=False``) the uniform stream
@@ -119,7 +118,7 @@ class FishParameters:
 
 def fish_beam(p):
     """The fish as a planar inextensible Kirchhoff beam (bending K3 only), eq. 39."""
-    return Beam(length=p.length, section=EllipticSection(p.half_width, p.half_height),
+    return Beam(length=p.length, section=EllipticSection(p.width_profile, p.height_profile),
                 density=p.density, stiffness=(1.0, 1.0, 1.0, 1.0, 1.0, p.k_F),
                 damping=(0.0, 0.0, 0.0, 0.0, 0.0, p.f_F), strains="planar-bending")
 

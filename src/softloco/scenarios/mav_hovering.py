@@ -24,7 +24,14 @@ from dataclasses import asdict, dataclass, replace
 
 import numpy as np
 
-from softloco.bodies import Beam, CantileverModes, CircularSection, FloatingFrame, GeometricallyExact
+from softloco.bodies import (
+    Beam,
+    CantileverModes,
+    CircularSection,
+    EllipticProfile,
+    FloatingFrame,
+    GeometricallyExact,
+)
 from softloco.bodies.readout import beam_length, beam_shape, beam_shape_series
 from softloco.errors import ModelError, field_error
 from softloco.integrate import Harmonic, simulate
@@ -92,8 +99,7 @@ class MavParameters:
 
     def chord(self, X):
         """Chord c(X) (m) of eq. 36 at span abscissae X (m)."""
-        u = np.clip(np.asarray(X, dtype=float) / self.span, 0.0, 1.0)
-        return self.root_chord * np.sqrt(1.0 - u * u)
+        return EllipticProfile(self.root_chord, self.span)(X)
 
     def __post_init__(self):
         for name in ("body_mass", "half_width", "half_length", "span", "root_chord",
