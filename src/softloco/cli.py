@@ -39,8 +39,9 @@ def _demo(args):
     return 0
 
 
-def _write_outputs(run, name, args, viz):
-    """Result file, metrics JSON, figures and animation of a scenario run into ``args.out``."""
+def _write_outputs(run, name, args, figures):
+    """Result file, metrics JSON and (unless ``--no-plots``) what ``figures(run, out)`` writes
+    of a run into ``args.out``; returns the paths."""
     out = Path(args.out)
     written = [out / f"{name}.h5"]      # written by the run itself
     metrics = out / f"{name}_metrics.json"
@@ -48,10 +49,19 @@ def _write_outputs(run, name, args, viz):
     metrics.write_text(json.dumps(strict_json(run.metrics), indent=2, allow_nan=False) + "\n")
     written.append(metrics)
     if not args.no_plots:
-        written += viz.write_figures(run, out)
+        written += figures(run, out)
+    return written
+
+
+def _scenario_figures(viz, name, args):
+    """The figures and (unless ``--no-animation``) the animation of a scenario's ``viz``."""
+    def figures(run, out):
+        written = viz.write_figures(run, out)
         if not args.no_animation:
             written.append(viz.animate(run, out / f"{name}_animation"))
-    return written
+        return written
+
+    return figures
 
 
 def _report(title, run, written):
@@ -119,7 +129,7 @@ def _run_mav(args):
                            added_mass=args.added_mass, tethered=args.tethered,
                            method=args.method, rtol=args.rtol, atol=args.atol,
                            output=_result_file(args, "mav_hovering"), overwrite=args.overwrite)
-    written = _write_outputs(run, "mav_hovering", args, viz)
+    written = _write_outputs(run, "mav_hovering", args, _scenario_figures(viz, "mav_hovering", args))
     _report(f"mav-hovering ({run.parameters.name} parameters, {args.wing_model} wings): "
             f"{run.trajectory.time[-1]:.3f} s simulated in {run.trajectory.statistics.wall_time:.2f} s",
             run, written)
@@ -140,11 +150,111 @@ def _run_fish(args):
                             flow_couple=args.flow_couple, drag=args.drag, method=args.method,
                             rtol=args.rtol, atol=args.atol,
                             output=_result_file(args, "dead_fish_kvs"), overwrite=args.overwrite)
-    written = _write_outputs(run, "dead_fish_kvs", args, viz)
+    written = _write_outputs(run, "dead_fish_kvs", args,
+                             _scenario_figures(viz, "dead_fish_kvs", args))
     flow = "uniform stream (control)" if args.no_vortices else "Karman vortex street"
     _report(f"dead-fish-kvs ({args.segments} segments, {flow}): {run.trajectory.time[-1]:.3f} s "
             f"simulated in {run.trajectory.statistics.wall_time:.2f} s", run, written)
     return 0 if run.trajectory.status == "completed" else 1
+
+
+def _model_file(args):
+    """The :class:`~softloco.io.modelfile.ModelFile` of ``args.file``: a path, or else the
+    name of a shipped model file (``mav-hovering.toml``)."""
+    from softloco.io.modelfile import load_model_file
+    from softloco.scenarios.files import shipped_files
+
+    path = Path(args.file)
+    shipped = shipped_files().get(path.name.removesuffix(".toml"))
+    if not path.exists() and path.parent == Path(".") and shipped is not None:
+        print(f"softloco: reading the shipped model file {shipped}")
+        path = shipped
+    return load_model_file(path)
+
+
+class _FileRun:
+    """A model file's run as the outputs see it: ``name``, ``trajectory``, ``metrics``."""
+
+    def __init__(self, spec, trajectory):
+        self.name, self.trajectory = spec.name, trajectory
+        self.metrics = spec.metrics(trajectory)
+
+
+def _overview_figure(run, out):
+    from softloco.viz.invariants import plot_overview
+
+    return [plot_overview(run.trajectory, out / f"{run.name}_overview.png")]
+
+
+def _run_file(args):
+    spec = _model_file(args)
+    args.out = args.out or f"out/{spec.name}"
+    _check_arguments(args)
+    args.no_plots = args.no_plots or not spec.figures
+    changes = {} if args.duration is None else {"duration": args.duration}
+    trajectory = spec.simulate(output=_result_file(args, spec.name), overwrite=args.overwrite,
+                               **changes)
+    run = _FileRun(spec, trajectory)
+    written = _write_outputs(run, spec.name, args, _overview_figure)
+    _report(f"{spec.source}: {spec.model.nb} bodies, {spec.model.nv} coordinates, "
+            f"{trajectory.time[-1]:.3f} s simulated in {trajectory.statistics.wall_time:.2f} s",
+            run, written)
+    return 0 if trajectory.status == "completed" else 1
+
+
+def _check_file(args):
+    from softloco.dynamics.statics import natural_frequencies
+
+    spec = _model_file(args)
+    model, state = spec.model, spec.initial_state
+    beams = [f"{name} (GeometricallyExact)" for name in model.beams] + [
+        f"{model.body_names[j]} (FloatingFrame)" for j in model.modal_bodies]
+    modal = int((~model.joint_coordinates).sum())
+    frequencies, _ = natural_frequencies(model, state.q, state.base_pose, count=6)
+    shown = ", ".join(f"{value / (2 * math.pi):.4g}" for value in frequencies)
+    print(f"{spec.source}: valid")
+    for label, value in (
+            ("bodies", f"{model.nb} (base {model.body_names[0]!r}); beams: "
+                       f"{', '.join(beams) or 'none'}"),
+            ("coordinates", f"{model.nv} ({model.nv - modal} joint, {modal} modal)"),
+            ("total mass", f"{model.total_mass:.6g} kg"),
+            ("loads", ", ".join(type(load).__name__ for load in spec.loads) or "none"),
+            ("laws", f"{len(spec.motions)} motions, {len(spec.torques)} torques"),
+            ("simulation", f"{spec.duration:g} s, {spec.settings.get('method', 'dop853')}, "
+                           f"{spec.settings.get('samples', 'default')} samples"),
+            ("frequencies", f"{shown} Hz (the first {len(frequencies)}, about the initial "
+                            "configuration at rest, base clamped, without loads)")):
+        print(f"  {label:<12} {value}")
+    return 0
+
+
+def _add_file_commands(commands):
+    check = commands.add_parser(
+        "check", help="validate a model file and summarize it",
+        description="Read a model file (docs/model-files.md) and print its bodies, degrees of "
+                    "freedom, total mass and first natural frequencies; nothing is written.")
+    check.add_argument("file", help="the model file (TOML)")
+    check.set_defaults(handler=_check_file)
+
+
+def _file_run_parser():
+    """The parser of 'softloco run FILE.toml'."""
+    parser = _Parser(
+        prog="softloco run",
+        description="Run a model file (docs/model-files.md) and write, into the output folder, "
+                    "the result file (HDF5), a metrics JSON and a figure of the base position "
+                    "and the energies.")
+    parser.add_argument("file", help="the model file (TOML); a shipped one by its name, e.g. "
+                                     "mav-hovering.toml")
+    parser.add_argument("--duration", type=float, default=None,
+                        help="simulated time, s (default: the file's)")
+    parser.add_argument("--out", default=None, help="output folder (default out/<name>)")
+    parser.add_argument("--no-plots", action="store_true",
+                        help="write only the result file and the metrics")
+    parser.add_argument("--overwrite", action="store_true",
+                        help="replace whatever is at the output paths")
+    parser.set_defaults(handler=_run_file)
+    return parser
 
 
 def _common_run_options(parser, scenario, rtol, method):
@@ -166,10 +276,12 @@ def _common_run_options(parser, scenario, rtol, method):
 
 def _add_run_commands(commands):
     run = commands.add_parser(
-        "run", help="run one of the paper's scenarios (figures, animation, metrics)",
+        "run", help="run one of the paper's scenarios (figures, animation, metrics) or a model "
+                    "file ('softloco run FILE.toml --help')",
         description="Run one of the paper's two applications and write, into the output folder, "
                     "the result file (HDF5), the figures mirroring the paper's, an animation "
-                    "(MP4 with ffmpeg, else GIF) and a metrics JSON.",
+                    "(MP4 with ffmpeg, else GIF) and a metrics JSON; or run a model file: "
+                    "'softloco run FILE.toml' (see 'softloco run FILE.toml --help').",
     )
     scenarios = run.add_subparsers(dest="scenario", required=True, metavar="SCENARIO")
     mav = scenarios.add_parser(
@@ -232,7 +344,8 @@ def _check_arguments(args):
     from softloco.errors import SoftlocoError, field_error
     from softloco.validation import as_number
 
-    if os.path.lexists(args.out) and not Path(args.out).is_dir():
+    out = getattr(args, "out", None)
+    if out is not None and os.path.lexists(out) and not Path(out).is_dir():
         raise field_error(SoftlocoError, "--out", args.out, "names a file, not a folder")
     for dest, (lowest, highest) in RANGES.items():
         value = getattr(args, dest, None)
@@ -289,7 +402,10 @@ def main(argv=None):
     demo.add_argument("--no-plots", action="store_true", help="do not write figures")
     demo.set_defaults(handler=_demo)
     _add_run_commands(commands)
-    args = parser.parse_args(argv)
+    _add_file_commands(commands)
+    argv = sys.argv[1:] if argv is None else list(argv)
+    runs_file = argv[:1] == ["run"] and len(argv) > 1 and argv[1].endswith(".toml")
+    args = _file_run_parser().parse_args(argv[1:]) if runs_file else parser.parse_args(argv)
     from softloco.errors import SoftlocoError
 
     try:

@@ -40,15 +40,15 @@ def link_inertia(mass, xyz, rpy, tensor):
 
 
 def appendages(builder):
-    """The additions on the arm's links: a geometrically exact tail on the merged link
-    ``tool``, a hub on the merged link ``mount`` with a floating-frame fin."""
-    builder.add_beam("tail", TAIL, parent="tool", placement=pose((0.01, 0, 0), (0, 0.2, 0)),
-                     discretization=GeometricallyExact(segments=4))
+    """The additions on the arm's links: a hub on the merged link ``mount`` with a
+    floating-frame fin, a geometrically exact tail on the merged link ``tool``."""
     builder.add_body("hub", "mount", softloco.RevoluteJoint((0, 1, 0), stiffness=0.5),
                      softloco.RigidInertia(0.05, rotational_inertia=np.eye(3) * 1e-4),
                      placement=pose((0, 0.05, 0)))
     builder.add_beam("fin", FIN, parent="hub",
                      discretization=FloatingFrame(CantileverModes(0.05, torsion=1)))
+    builder.add_beam("tail", TAIL, parent="tool", placement=pose((0.01, 0, 0), (0, 0.2, 0)),
+                     discretization=GeometricallyExact(segments=4))
 
 
 def arm_by_hand():

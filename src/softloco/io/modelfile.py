@@ -79,6 +79,30 @@ class ModelFile:
         return trajectory
 
 
+    def metrics(self, trajectory):
+        """What a run of this file gives in numbers: the model's size and mass, the base's
+        displacement (m, world frame) and mean speed (m/s) over the run, the final and largest
+        kinetic energy (J), and the integrator's statistics."""
+        position = trajectory.base_pose[:, :3, 3]
+        displacement = position[-1] - position[0]
+        duration = float(trajectory.time[-1] - trajectory.time[0])
+        return {
+            "model_file": self.source,
+            "bodies": self.model.nb,
+            "coordinates": self.model.nv,
+            "total_mass_kg": float(self.model.total_mass),
+            "duration_s": float(trajectory.time[-1]),
+            "base_displacement_m": displacement.tolist(),
+            "mean_base_speed_m_s": float(np.linalg.norm(displacement) / duration)
+            if duration > 0 else math.nan,
+            "final_kinetic_energy_J": float(trajectory.kinetic_energy[-1]),
+            "max_kinetic_energy_J": float(trajectory.kinetic_energy.max()),
+            "status": trajectory.status,
+            "steps": int(trajectory.statistics.steps),
+            "wall_time_s": float(trajectory.statistics.wall_time),
+        }
+
+
 def load_model_file(path):
     """Read the model file ``path`` (TOML) into a :class:`ModelFile`; a ``[model] urdf`` path
     is relative to the file's folder."""
@@ -222,9 +246,10 @@ class _Reader:
         return value
 
     def placement(self, value, table, key):
-        """(4, 4) pose of a placement table (identity for None)."""
+        """(4, 4) pose of a placement table; None for None (the builder's default: identity,
+        or at a beam's tip the tip strain joint for a fixed joint)."""
         if value is None:
-            return np.eye(4)
+            return None
         self.table(value, "placement", table, key)
         return self.pose(value, "translation", table, f"{key}.")
 
@@ -262,10 +287,10 @@ class _Reader:
 
     def construct(self, value, family_name, table, key, context=None):
         """The object of the table ``value`` (at ``key`` of ``table``, "" for the table
-        itself): its ``kind`` (``law`` for laws) names a class of ``family_name``, its other
-        keys are the class's keyword parameters (``context`` fills parameters the tables
-        leave out, nested ones too: a modal basis's length, the beam)."""
-        tag = "law" if family_name == "law" else "kind"
+        itself): its ``kind`` names a class of ``family_name``, its other keys are the class's
+        keyword parameters (``context`` fills parameters the tables leave out, nested ones
+        too: a modal basis's length, the beam)."""
+        tag = "kind"
         members = family(family_name)
         prefix = f"{key}." if key else ""
         if not isinstance(value, dict) or not isinstance(value.get(tag), str):
@@ -287,7 +312,7 @@ class _Reader:
                                  f"not a parameter of {name}{_suggestion(parameter, accepted)};"
                                  f" its parameters: {sorted(accepted)}")
             arguments[parameter] = self.argument(item, table, prefix + parameter, parameter,
-                                                 context)
+                                                 context, family_name)
         for parameter, required in accepted.items():
             if parameter not in arguments and context and parameter in context:
                 arguments[parameter] = context[parameter]
@@ -295,10 +320,11 @@ class _Reader:
                 raise self.error(table, prefix + parameter, None, f"is required by {name}")
         return self.call(table, key or tag, cls, **arguments)
 
-    def argument(self, value, table, key, parameter, context=None):
-        """A constructor argument: nested objects built (a law for a table with ``law``, a
-        placement for ``frame``, else the family of the parameter or a profile), a named
-        flow for ``flow``, other values as they are."""
+    def argument(self, value, table, key, parameter, context=None, enclosing=None):
+        """A constructor argument: nested objects built (a placement for ``frame``; in a law,
+        a law; else the object of the parameter's family, or a profile), a named flow for
+        ``flow``, other values as they are; ``enclosing`` is the family of the object whose
+        argument it is."""
         if parameter == "flow" and isinstance(value, str):
             if value not in self.flows:
                 raise self.error(table, key, value,
@@ -306,11 +332,10 @@ class _Reader:
             return self.flows[value]
         if not isinstance(value, dict):
             return value
-        if "law" in value:
-            return self.construct(value, "law", table, key)
         if parameter == "frame":
             return self.placement(value, table, key)
-        return self.construct(value, KEY_FAMILIES.get(parameter, "profile"), table, key, context)
+        nested = "law" if enclosing == "law" else KEY_FAMILIES.get(parameter, "profile")
+        return self.construct(value, nested, table, key, context)
 
     # -- the document ---------------------------------------------------------------------
 

@@ -2,9 +2,9 @@
 
 A model file is TOML data. Its fixed tables are described here key by key (:data:`TABLES`);
 the objects it builds (joints, sections, discretizations, modal bases, material points,
-profiles, flows, loads and laws) are tables whose ``kind`` (``law`` for laws) names a class of
-a *family* (:data:`FAMILIES`), their other keys being that class's keyword parameters, read
-from its signature: a class added to a family's module later comes in without a change here.
+profiles, flows, loads and laws) are tables whose ``kind`` names a class of a *family*
+(:data:`FAMILIES`), their other keys being that class's keyword parameters, read from its
+signature: a class added to a family's module later comes in without a change here.
 """
 
 import inspect
@@ -57,7 +57,7 @@ TYPES = {
     "placement": "a placement table {translation, rpy or rotation}",
     "object": "a table whose kind names a class of the family (its other keys: the class's "
               "keyword parameters)",
-    "law": "a law table {law = class name, parameters...} or a number",
+    "law": "a law table {kind = class name, parameters...} or a number",
     "laws": "a law or an array of laws",
 }
 
@@ -170,10 +170,10 @@ TABLES = {
     ),
     "outputs": _keys(
         name=Key(("string",), "stem of the files 'softloco run' writes (<name>.h5, "
-                              "<name>_metrics.json, <name>_invariants.png); the model file's "
+                              "<name>_metrics.json, <name>_overview.png); the model file's "
                               "stem by default"),
-        figures=Key(("boolean",), "write the figure of the momentum and energy (true by "
-                                  "default)"),
+        figures=Key(("boolean",), "write the figure of the base position and the energies "
+                                  "(true by default)"),
     ),
 }
 

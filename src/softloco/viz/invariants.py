@@ -22,3 +22,22 @@ def plot_invariants(times, momentum, energy, path):
     fig.savefig(path, dpi=120)
     plt.close(fig)
     return path
+
+
+def plot_overview(trajectory, path):
+    """Plot the base position (m, world frame) and the kinetic, gravity and elastic energies
+    (J) of ``trajectory`` against time (s) to ``path``: the figure of any run."""
+    fig, (ax_p, ax_e) = plt.subplots(2, 1, sharex=True, figsize=(7, 5), constrained_layout=True)
+    time = trajectory.time
+    for k, axis in enumerate("xyz"):
+        ax_p.plot(time, trajectory.base_pose[:, k, 3], label=axis)
+    ax_p.set_ylabel("base position [m]")
+    ax_p.legend(ncol=3, fontsize=8)
+    for name in ("kinetic_energy", "potential_energy", "elastic_energy"):
+        ax_e.plot(time, getattr(trajectory, name), label=name.split("_")[0])
+    ax_e.set_ylabel("energy [J]")
+    ax_e.set_xlabel("time [s]")
+    ax_e.legend(ncol=3, fontsize=8)
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path
