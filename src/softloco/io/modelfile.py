@@ -191,9 +191,10 @@ class _Reader:
                 return k + 1
         return starts[index] + 1 if starts[index] >= 0 else None
 
-    def _where(self, table, key):
-        """``<file>: [table] key`` and `` (line n)`` of an error."""
-        line = self._line(table, key)
+    def _where(self, table, key, hint=""):
+        """``<file>: [table] key`` and `` (line n)`` of an error: the line of ``key``, else of
+        the key ``hint`` (the field an error message starts with), else of the table."""
+        line = self._line(table, key or hint.split(" = ")[0].strip())
         names = " ".join(part for part in (f"[{table}]" if table else "", key) if part)
         return f"{self.source}: {names}", f" (line {line})" if line else ""
 
@@ -207,7 +208,7 @@ class _Reader:
     def located(self, table, key, error):
         """``error`` (raised by softloco for this key's value) as a ModelError naming the
         file, the table and the key."""
-        where, at = self._where(table, key)
+        where, at = self._where(table, key, str(error))
         return ModelError(f"{where}: {error}{at}")
 
     def call(self, table, key, function, *args, **kwargs):
@@ -224,14 +225,14 @@ class _Reader:
         """``value`` checked as a table of the schema ``schema`` (TABLES key, or the {key: Key}
         ``keys``): a dict, no unknown key, the required keys present, each of its types."""
         keys = TABLES[schema] if keys is None else keys
-        where = key or table
+        where = f"[{key or table}]" if key or table else "the file's top level"
         if not isinstance(value, dict):
             raise self.error(table, key or "", value, "must be a table")
         prefix = f"{key}." if key else ""
         for name, item in value.items():
             if name not in keys:
                 raise self.error(table, prefix + name, item,
-                                 f"unknown key of [{where}]{_suggestion(name, keys)}")
+                                 f"unknown key of {where}{_suggestion(name, keys)}")
             spec = keys[name]
             if not any(_has_type(item, kind) for kind in spec.types):
                 raise self.error(table, prefix + name, item,
@@ -346,7 +347,8 @@ class _Reader:
             for entry, value in document.get(name, {}).items():
                 self.table(value, schema, f"{name}.{entry}")
         if "simulation" not in document:
-            raise self.error("", "simulation", None, "is required: [simulation] duration = ...")
+            raise self.error("", "simulation", None,
+                             "is required (a [simulation] table with its duration)")
         model = self.model(document)
         self.flows = {name: self.construct(value, "flow", f"flows.{name}", "")
                       for name, value in document.get("flows", {}).items()}
@@ -419,7 +421,7 @@ class _Reader:
 
     def add_bodies(self, builder, name, value):
         table = f"bodies.{name}"
-        inertia = self.call(table, "inertia", RigidInertia, value["mass"],
+        inertia = self.call(table, "", RigidInertia, value["mass"],
                             self.vector(value.get("com", [0.0, 0.0, 0.0]), 3, table, "com"),
                             self.inertia(value["inertia"], table))
         points = (self.construct(value["points"], "points", table, "points")

@@ -209,7 +209,8 @@ FAMILIES = {
 #: keys whose object is of a family other than their name's; an object under any other key
 #: (a size, a chord) is a profile
 KEY_FAMILIES = {"joint": "joint", "points": "points", "section": "section",
-                "discretization": "discretization", "basis": "basis"}
+                "discretization": "discretization", "basis": "basis", "flow": "flow",
+                "fill": "flow"}
 
 
 def family(name):
