@@ -81,6 +81,8 @@ class _ScalarShapes(ModalBasis):
     returning (value, slope, curvature) arrays."""
 
     def __init__(self, length, **counts):
+        #: the constructor's arguments, as given (what a description of the basis records)
+        self.arguments = {"length": length, **counts}
         self.length = float(length)
         self.modes = []
         for kind in KINDS:
@@ -149,6 +151,7 @@ class TabulatedModes(ModalBasis):
     def __init__(self, X, Phi_d, Phi_r, names=None):
         from scipy.interpolate import CubicSpline
 
+        self.arguments = {"X": X, "Phi_d": Phi_d, "Phi_r": Phi_r, "names": names}
         X = np.asarray(X, dtype=float)
         Phi_d, Phi_r = np.asarray(Phi_d, dtype=float), np.asarray(Phi_r, dtype=float)
         if X.ndim != 1 or Phi_d.shape != Phi_r.shape or Phi_d.shape[:2] != (X.size, 3):

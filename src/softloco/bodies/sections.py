@@ -71,6 +71,8 @@ class EllipticSection:
     """Elliptic section of half-width ``a(X)`` along n and half-height ``b(X)`` along a (m)."""
 
     def __init__(self, half_width, half_height):
+        #: the constructor's arguments, as given (what a description of the section records)
+        self.arguments = {"half_width": half_width, "half_height": half_height}
         self.half_width = profile(half_width, "half_width")
         self.half_height = profile(half_height, "half_height")
 
@@ -94,6 +96,7 @@ class CircularSection(EllipticSection):
 
     def __init__(self, radius):
         super().__init__(radius, radius)
+        self.arguments = {"radius": radius}
 
 
 def _positive_size(value, field):

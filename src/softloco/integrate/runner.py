@@ -317,7 +317,8 @@ class _Run:
             time=self.samples.times[:k].copy(), base_pose=self.samples.pose[:k].copy(),
             base_twist=self.samples.y[:k, 6:12].copy(), **series, load_reports=reports,
             statistics=statistics, status=status, message=message, metadata=self.metadata,
-            body_names=self.model.body_names, coordinate_names=coordinate_names(self.model))
+            body_names=self.model.body_names, coordinate_names=coordinate_names(self.model),
+            model=self.model)
 
 
 def simulate(model, initial_state, duration, *, method="dop853", rtol=1e-6, atol=1e-9,

@@ -53,9 +53,12 @@ class Trajectory:
     (:class:`Statistics`), ``status`` ("completed", "interrupted" or "diverged"), ``message``,
     ``metadata`` (a JSON-serialisable dict: model, parameters, integrator, softloco version),
     ``body_names`` and ``coordinate_names`` (one per joint coordinate, ``"joint"`` or
-    ``"joint[k]"``).
+    ``"joint[k]"``), and ``model``, the :class:`~softloco.Model` of the run (rebuilt by
+    ``load_result`` from the description the result file stores; None when it has none), for
+    the readouts (``beam_shape_series(trajectory.model, trajectory, "tail")``).
 
-    A run that stopped early holds the samples computed up to the stop.
+    A run that stopped early holds the samples computed up to the stop. ``print(trajectory)``
+    shows a short summary, not the arrays.
     """
 
     time: np.ndarray
@@ -78,9 +81,21 @@ class Trajectory:
     metadata: dict = field(default_factory=dict)
     body_names: tuple = ()
     coordinate_names: tuple = ()
+    model: object = None
 
     def __len__(self):
         return self.time.shape[0]
+
+    def __repr__(self):
+        """One line: status, samples and time span, bodies, coordinates, steps, reports."""
+        span = f"t = {self.time[0]:.6g} .. {self.time[-1]:.6g} s" if len(self) else "no samples"
+        names = list(self.load_reports)
+        reports = ", ".join(names[:4]) + (f", ... ({len(names)} in all)" if len(names) > 4
+                                          else "") if names else "none"
+        return (f"Trajectory({self.status}, {len(self)} samples, {span}, "
+                f"{len(self.body_names)} bodies, {len(self.coordinate_names)} coordinates, "
+                f"{self.statistics.steps} steps in {self.statistics.wall_time:.3g} s, "
+                f"load reports: {reports})")
 
     def state(self, index):
         """The :class:`~softloco.State` at sample ``index``."""

@@ -19,7 +19,7 @@ from pathlib import Path
 import h5py
 import numpy as np
 
-from softloco.errors import OutputError, SoftlocoError, field_error
+from softloco.errors import ModelError, OutputError, SoftlocoError, field_error
 from softloco.integrate.carry import C_SAMPLE
 from softloco.integrate.trajectory import SERIES, Statistics, Trajectory
 from softloco.validation import as_flag, check_allocation
@@ -157,7 +157,8 @@ def _write_trajectory(f, trajectory):
     statistics = f.create_group("statistics")
     for name in _STATISTICS:
         statistics.attrs[name] = getattr(trajectory.statistics, name)
-    _dataset(f, "metadata", _fixed(json.dumps(trajectory.metadata, default=_json_default)))
+    metadata = {**trajectory.metadata, "model_construction": _construction(trajectory.model)}
+    _dataset(f, "metadata", _fixed(json.dumps(metadata, default=_json_default)))
     model = trajectory.metadata.get("model", {})
     if model:
         group = f.create_group("model")
@@ -167,6 +168,34 @@ def _write_trajectory(f, trajectory):
                 if value is not None and key != "name":
                     entry.attrs[key] = _fixed(value) if isinstance(value, str) else value
         group.attrs["gravity"] = model["gravity"]
+
+
+def _construction(model):
+    """The description of ``model``'s construction (:mod:`softloco.io.construction`), or
+    ``{"error": why it has none}``."""
+    from softloco.io.construction import describe_model
+
+    if model is None:
+        return {"error": "the trajectory has no model"}
+    try:
+        return describe_model(model)
+    except ModelError as error:
+        return {"error": str(error)}
+
+
+def _model(metadata, path):
+    """The model rebuilt from the result file's description (None if it has none)."""
+    from softloco.io.construction import replay_model
+
+    description = metadata.get("model_construction")
+    if not isinstance(description, dict) or "error" in description:
+        return None
+    try:
+        return replay_model(description, f"the model described in {path}")
+    except ModelError as error:
+        raise field_error(SoftlocoError, "path", str(path),
+                          f"its model cannot be rebuilt ({error}); load_result(path, "
+                          "model=False) reads the trajectory without it") from None
 
 
 def _fixed(text):
@@ -334,8 +363,13 @@ def _attributes(f, path):
         value, "item") else value for name, value in values.items()})
 
 
-def load_result(path):
+def load_result(path, model=True):
     """Read the :class:`~softloco.integrate.Trajectory` stored in the HDF5 file ``path``.
+
+    With ``model`` (default), ``trajectory.model`` is the run's model rebuilt from the
+    description of its construction the file stores (None when the model could not be
+    described: a beam with a Python function for a profile); a description that cannot be
+    replayed is an error (``model=False`` then reads the rest).
 
     The layout, shapes, dtypes and the size of every dataset are checked before any array is
     read (a declared size above :data:`softloco.validation.MEMORY_LIMIT` is refused), and the
@@ -365,13 +399,14 @@ def load_result(path):
             load_reports={name.split("/", 1)[1]: array for name, array in arrays.items()
                           if name.startswith("load_reports/")},
             statistics=statistics, status=status, message=message, metadata=metadata,
-            body_names=body_names, coordinate_names=coordinate_names)
+            body_names=body_names, coordinate_names=coordinate_names,
+            model=_model(metadata, path) if model else None)
 
 
 def read_checkpoint(path, run):
     """Load the checkpoint in ``path`` into ``run`` (a fresh run of the same call), its
     fingerprint, the shapes and dtypes of its arrays and its sample count checked."""
-    trajectory = load_result(path)
+    trajectory = load_result(path, model=False)
     with _open(path) as f, _reading(path):
         if "checkpoint" not in f:
             raise field_error(SoftlocoError, "resume", str(path), "the file has no checkpoint")

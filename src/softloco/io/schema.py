@@ -27,6 +27,7 @@ from softloco.bodies.beam import Beam
 from softloco.integrate import laws as _laws
 from softloco.loads.flows import AmbientFlow
 from softloco.loads.points import PointLoad
+from softloco.model.inertia import RigidInertia
 from softloco.model.joints import ExponentialJoint, FixedJoint, PrismaticJoint, RevoluteJoint
 from softloco.model.points import ElongatedBody, LiftingSurface, PointCloud
 
@@ -204,13 +205,15 @@ FAMILIES = {
     "basis": (CantileverModes, RitzPolynomials, TabulatedModes, NumericalModes),
     "flow": _subclasses(_loads, AmbientFlow),
     "load": _subclasses(_loads, PointLoad),
+    "beam": (Beam,),
+    "inertia": (RigidInertia,),
 }
 
 #: keys whose object is of a family other than their name's; an object under any other key
 #: (a size, a chord) is a profile
 KEY_FAMILIES = {"joint": "joint", "points": "points", "section": "section",
                 "discretization": "discretization", "basis": "basis", "flow": "flow",
-                "fill": "flow"}
+                "fill": "flow", "beam": "beam", "inertia": "inertia"}
 
 
 def family(name):

@@ -1,6 +1,7 @@
 """Python builder of a mobile multibody system: a reference body and a tree of bodies."""
 
 import functools
+import inspect
 from dataclasses import dataclass
 
 import numpy as np
@@ -28,7 +29,9 @@ class BodyDescription:
 
 def _transactional(method):
     """Make a failed ``add_*`` call leave the builder as it was (calls made inside it, such as
-    a beam's segments, are part of the outer call)."""
+    a beam's segments, are part of the outer call), and record a successful outer call in
+    :attr:`ModelBuilder.calls`."""
+    signature = inspect.signature(method)
 
     @functools.wraps(method)
     def call(self, *args, **kwargs):
@@ -37,13 +40,16 @@ def _transactional(method):
         saved = self._description()
         self._in_call = True
         try:
-            return method(self, *args, **kwargs)
+            result = method(self, *args, **kwargs)
         except BaseException:
             (self._bodies, self._names, self._joint_names, self._frames, self._beams,
              self._point_sets) = saved
             raise
         finally:
             self._in_call = False
+        arguments = signature.bind(self, *args, **kwargs).arguments
+        self.calls.append((method.__name__, {k: v for k, v in arguments.items() if k != "self"}))
+        return result
 
     return call
 
@@ -80,6 +86,10 @@ class ModelBuilder:
         self._beams = {}
         self._point_sets = {}
         self._in_call = False
+        #: the outer ``add_*`` calls made so far, ``(method name, {parameter: argument})``:
+        #: replaying them on a new builder with this gravity builds the same model
+        #: (``add_point_set`` called from outside an ``add_*`` call is recorded too)
+        self.calls = []
 
     def _description(self):
         """Copies of everything the ``add_*`` methods change (O(bodies), a few us each; the beam
@@ -167,6 +177,8 @@ class ModelBuilder:
         if point_set.name in self._point_sets:
             raise field_error(ModelError, "point_set", point_set.name, "already has points")
         self._point_sets[point_set.name] = point_set.check()
+        if not self._in_call:
+            self.calls.append(("add_point_set", {"point_set": point_set}))
 
     @_transactional
     def add_beam(self, name, beam, parent=None, placement=None, discretization=None):
@@ -312,6 +324,7 @@ class ModelBuilder:
             beams=dict(self._beams),
             modal_bodies={j: body.modal for j, body in enumerate(self._bodies) if body.modal},
             point_sets=tuple(self._point_sets.values()),
+            construction=tuple(self.calls),
         )
 
 

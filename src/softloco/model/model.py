@@ -62,13 +62,17 @@ class Model:
         (:mod:`softloco.model.points`), named after it.
     point_table : PointTable
         All material points in flat arrays (what the compiled point stage reads).
+    construction : tuple
+        The builder calls that made the model, ``(method name, {parameter: argument})``
+        (:attr:`ModelBuilder.calls`); replayed on a builder with the model's gravity, they
+        build it again.
     """
 
     def __init__(self, *, body_names, joint_names_all, parent, joint_kind, joint_placement,
                  joint_basis, joint_offset, joint_dof, joint_stiffness, joint_damping,
                  body_inertia, body_com,
                  body_rotational_inertia, gravity, descriptions=(), frames=None,
-                 beams=None, modal_bodies=None, point_sets=()):
+                 beams=None, modal_bodies=None, point_sets=(), construction=()):
         self.body_names = tuple(body_names)
         self.nb = len(self.body_names)
         modal_bodies = dict(modal_bodies or {})
@@ -94,6 +98,7 @@ class Model:
         self.body_rotational_inertia = body_rotational_inertia
         self.gravity = gravity
         self.descriptions = descriptions
+        self.construction = tuple(construction)
         self.frames = dict(frames or {})
         self.beams = dict(beams or {})
         self._joint_names_all = tuple(joint_names_all)
