@@ -371,3 +371,37 @@ def test_no_data_lost(references, tmp_path_factory, monkeypatch, method, at):
                for name in ("time", "base_pose", "q", "dq", "ddq", "body_wrench"))
     OUTCOMES["succeeded" if same else "data lost"] += 1
     assert same
+
+
+# --- model files ------------------------------------------------------------------------------
+
+MODEL_FILE = (Path(softloco.__file__).parent / "scenarios" / "mav-hovering.toml").read_text()
+#: a TOML value (after '=' or in an array) and a key (at a line's start)
+TOML_VALUE = re.compile(r"(?<=[=\[,] )[^,\]\[{}\n#]+?(?=[,\]}\n ])")
+TOML_KEY = re.compile(r"^\w+(?= =)", re.M)
+toml_values = st.sampled_from(["nan", "inf", "-1.0", "0", "1e6", '"x"', "true", "[]", "{}",
+                               "[1, 2]", '{ kind = "FixedJoint" }', '"body"', '"torsion"'])
+
+
+@FAST
+@given(data=st.data())
+def test_model_file_text(data):
+    """Values and keys of the shipped MAV file replaced by garbage, the text cut: a model with
+    finite arrays, or a clear error naming the file."""
+    text = MODEL_FILE
+    spots = [(m.span(), toml_values) for m in TOML_VALUE.finditer(text)]
+    spots += [(m.span(), st.sampled_from(["mas", "parent", "kind", "joint", "x"]))
+              for m in TOML_KEY.finditer(text)]
+    for (start, stop), replacement in sorted(
+            data.draw(st.lists(st.sampled_from(spots), max_size=3, unique=True)), reverse=True):
+        text = text[:start] + data.draw(replacement) + text[stop:]
+    if data.draw(mostly(st.just(False), st.just(True))):
+        text = text[:data.draw(st.integers(0, len(text)))]
+
+    def valid(spec):
+        return all_finite(spec.model.body_inertia, spec.model.joint_placement,
+                          spec.initial_state.base_pose) and spec.duration > 0
+
+    from softloco.io.modelfile import loads_model_file
+
+    outcome(lambda: loads_model_file(text, "robot.toml"), ("robot.toml",), valid)

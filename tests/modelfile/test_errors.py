@@ -74,6 +74,8 @@ CASES = {
                     ["robot.toml: [bodies.arm] mas = 0.2", "did you mean 'mass'", "line 11"]),
     "wrong type": ("mass = 0.2", 'mass = "heavy"',
                    ["[bodies.arm] mass = 'heavy': must be a number", "line 11"]),
+    "ragged matrix": ("inertia = [1e-4, 1e-3, 1e-3]", "inertia = [[1e-4, 0, 0], [0, 1e-3]]",
+                      ["[bodies.arm] inertia = [[0.0001, 0, 0], [0, 0.001]]", "3 x 3"]),
     "wrong type of vector": ("inertia = [1e-4, 1e-3, 1e-3]", "inertia = [1e-4, 1e-3]",
                              ["[bodies.arm] inertia = [0.0001, 0.001]", "3 numbers"]),
     "negative mass": ("mass = 0.2", "mass = -0.2", ["[bodies.arm]: mass = -0.2", "line 11"]),

@@ -57,6 +57,12 @@ def test_the_page_names_every_class_of_every_family():
             assert f"`{member.__name__}`" in text, member.__name__
 
 
+def test_every_type_has_its_check():
+    from softloco.io.modelfile import _CHECKS
+
+    assert set(_CHECKS) == set(TYPES)
+
+
 def test_the_beam_table_is_beam_plus_where_and_how():
     assert beam_keys() == set(parameters(Beam))
     assert set(TABLES["beams.<name>"]) == beam_keys() | {"parent", "placement", "discretization"}

@@ -134,31 +134,40 @@ def _is_number(value):
     return isinstance(value, int | float) and not isinstance(value, bool) and math.isfinite(value)
 
 
+def _is_integer(value):
+    return isinstance(value, int) and not isinstance(value, bool)
+
+
+def _is_list_of(check):
+    return lambda value: isinstance(value, list) and all(check(item) for item in value)
+
+
+def _is_law(value):
+    return isinstance(value, dict) or _is_number(value)
+
+
+#: schema type -> whether a value read by tomllib is of it
+_CHECKS = {
+    "number": _is_number,
+    "integer": _is_integer,
+    "boolean": lambda value: isinstance(value, bool),
+    "string": lambda value: isinstance(value, str),
+    "vector": _is_list_of(_is_number),
+    "matrix": lambda value: bool(value) and _is_list_of(_is_list_of(_is_number))(value),
+    "strings": _is_list_of(lambda value: isinstance(value, str)),
+    "booleans": _is_list_of(lambda value: isinstance(value, bool)),
+    "table": lambda value: isinstance(value, dict),
+    "tables": _is_list_of(lambda value: isinstance(value, dict)),
+    "placement": lambda value: isinstance(value, dict),
+    "object": lambda value: isinstance(value, dict),
+    "law": _is_law,
+    "laws": lambda value: _is_law(value) or _is_list_of(_is_law)(value),
+}
+
+
 def _has_type(value, kind):
     """Whether ``value`` (read by tomllib) is of the schema type ``kind``."""
-    if kind == "number":
-        return _is_number(value)
-    if kind == "integer":
-        return isinstance(value, int) and not isinstance(value, bool)
-    if kind == "boolean":
-        return isinstance(value, bool)
-    if kind == "string":
-        return isinstance(value, str)
-    if kind in ("vector", "strings", "booleans"):
-        item = {"vector": _is_number, "strings": lambda v: isinstance(v, str),
-                "booleans": lambda v: isinstance(v, bool)}[kind]
-        return isinstance(value, list) and all(item(v) for v in value)
-    if kind == "matrix":
-        return isinstance(value, list) and bool(value) and all(_has_type(row, "vector")
-                                                               for row in value)
-    if kind == "tables":
-        return isinstance(value, list) and all(isinstance(item, dict) for item in value)
-    if kind == "law":
-        return isinstance(value, dict) or _is_number(value)
-    if kind == "laws":
-        return _has_type(value, "law") or (isinstance(value, list) and all(
-            _has_type(item, "law") for item in value))
-    return isinstance(value, dict)
+    return _CHECKS[kind](value)
 
 
 class _Reader:
@@ -279,7 +288,8 @@ class _Reader:
         return np.array(value, dtype=float)
 
     def matrix(self, value, shape, table, key):
-        if not _has_type(value, "matrix") or np.shape(value) != shape:
+        if not _has_type(value, "matrix") or len(value) != shape[0] or any(
+                len(row) != shape[1] for row in value):
             raise self.error(table, key, value, f"must be a {shape[0]} x {shape[1]} array of "
                                                 "arrays of numbers")
         return np.array(value, dtype=float)
