@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 
 from softloco.errors import ModelError, field_error
-from softloco.io.modelfile import _Reader
+from softloco.io.modelfile import Reader
 from softloco.io.schema import FAMILIES, family
 from softloco.model.builder import ModelBuilder
 from softloco.model.joints import Joint
@@ -75,7 +75,7 @@ def _describe(value, where):
 
 def replay_model(description, source="model description"):
     """The model of a :func:`describe_model` description; errors name ``source``."""
-    reader = _Reader(source, "", Path("."))
+    reader = Reader(source, "", Path("."))
     if not isinstance(description, dict) or not isinstance(description.get("calls"), list):
         raise field_error(ModelError, source, description, "must be a model description")
     builder = reader.call("", "gravity", ModelBuilder, description.get("gravity"))

@@ -121,7 +121,7 @@ def loads_model_file(text, source="<text>", folder="."):
         document = tomllib.loads(text)
     except tomllib.TOMLDecodeError as error:
         raise ModelError(f"{source}: not valid TOML ({error})") from None
-    return _Reader(source, text, Path(folder)).read(document)
+    return Reader(source, text, Path(folder)).read(document)
 
 
 def _suggestion(name, names):
@@ -170,9 +170,10 @@ def _has_type(value, kind):
     return _CHECKS[kind](value)
 
 
-class _Reader:
-    """Reads one document: errors name ``source``, the table and the key, and the line of the
-    key in ``text`` when it is found."""
+class Reader:
+    """Reads one document (``read``) or one object of it (``construct``, ``argument``): errors
+    name ``source``, the table and the key, and the line of the key in ``text`` when it is
+    found."""
 
     def __init__(self, source, text, folder):
         self.source, self.text, self.folder = source, text, folder
@@ -301,22 +302,21 @@ class _Reader:
         itself): its ``kind`` names a class of ``family_name``, its other keys are the class's
         keyword parameters (``context`` fills parameters the tables leave out, nested ones
         too: a modal basis's length, the beam)."""
-        tag = "kind"
         members = family(family_name)
         prefix = f"{key}." if key else ""
-        if not isinstance(value, dict) or not isinstance(value.get(tag), str):
-            raise self.error(table, key or tag, value, f"must be a table with {tag} = one of "
-                                                       f"{sorted(members)}")
-        name = value[tag]
+        if not isinstance(value, dict) or not isinstance(value.get("kind"), str):
+            raise self.error(table, key or "kind", value,
+                             f"must be a table with kind = one of {sorted(members)}")
+        name = value["kind"]
         if name not in members:
-            raise self.error(table, prefix + tag, name,
+            raise self.error(table, prefix + "kind", name,
                              f"unknown {family_name}{_suggestion(name, members)}; one of "
                              f"{sorted(members)}")
         cls = members[name]
         accepted = parameters(cls)
         arguments = {}
         for parameter, item in value.items():
-            if parameter == tag:
+            if parameter == "kind":
                 continue
             if parameter not in accepted:
                 raise self.error(table, prefix + parameter, item,
@@ -329,7 +329,7 @@ class _Reader:
                 arguments[parameter] = context[parameter]
             elif required and parameter not in arguments:
                 raise self.error(table, prefix + parameter, None, f"is required by {name}")
-        return self.call(table, key or tag, cls, **arguments)
+        return self.call(table, key or "kind", cls, **arguments)
 
     def argument(self, value, table, key, parameter, context=None, enclosing=None):
         """A constructor argument: nested objects built (a placement for ``frame``; in a law,
