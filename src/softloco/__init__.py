@@ -23,6 +23,7 @@ from softloco.dynamics import (
 )
 from softloco.errors import ModelError, OutputError, SoftlocoError, StateError
 from softloco.integrate import DivergenceError, Trajectory, laws, simulate
+from softloco.io.modelfile import load_model_file
 from softloco.io.results import load_result
 from softloco.io.urdf import load_urdf, loads_urdf, urdf_builder
 from softloco.model import (
@@ -51,4 +52,4 @@ __all__ = [
     "mixed_dynamics", "potential_energy", "spatial_momentum", "translation",
 ]
 __all__ += ["DivergenceError", "OutputError", "Trajectory", "laws", "load_result", "simulate"]
-__all__ += ["ElongatedBody", "LiftingSurface", "PointCloud", "urdf_builder"]
+__all__ += ["ElongatedBody", "LiftingSurface", "PointCloud", "load_model_file", "urdf_builder"]

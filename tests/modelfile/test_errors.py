@@ -134,7 +134,9 @@ CASES = {
     "no simulation": ("[simulation]\nduration = 0.1\nmethod = \"dopri5\"\n", "",
                       ["robot.toml: simulation = None: is required (a [simulation] table"]),
     "negative duration": ("duration = 0.1", "duration = -0.1",
-                          ["[simulation] duration = -0.1: must be > 0 s"]),
+                          ["[simulation] duration = -0.1: must be > 0", "line 39"]),
+    "negative tolerance": ('method = "dopri5"', 'method = "dopri5"\natol = [1e-8, -1e-8]',
+                           ["[simulation] atol = [1e-08, -1e-08]: must be > 0", "line 41"]),
     "unknown method": ('method = "dopri5"', 'method = "dopri"',
                        ["[simulation] method = 'dopri'", "must be one of",
                         "did you mean 'dopri5'"]),
@@ -159,3 +161,55 @@ def test_the_line_is_that_of_the_key_in_its_table():
     message = expect(ModelError, lambda: read(changed('mass = 0.2', 'mass = "x"')), "line 11")
     lines = VALID.splitlines()
     assert lines[10].startswith("mass = 0.2"), message
+
+
+URDF = """\
+[model]
+urdf = "robot.urdf"
+
+[beams.tail]
+parent = "tool"
+length = 0.2
+section = { kind = "CircularSection", radius = 0.01 }
+density = 1000.0
+young_modulus = 1e6
+shear_modulus = 3e5
+
+[simulation]
+duration = 0.1
+"""
+
+
+@pytest.fixture
+def urdf_folder(tmp_path):
+    from tests.consistency.test_urdf_composition import ARM
+
+    (tmp_path / "robot.urdf").write_text(ARM.read_text())
+    return tmp_path
+
+
+def read_in(folder, text):
+    (folder / "robot.toml").write_text(text)
+    return load_model_file(folder / "robot.toml")
+
+
+def test_a_beam_on_a_urdf_link(urdf_folder):
+    model = read_in(urdf_folder, URDF).model
+    assert model.body_names[:4] == ("base", "upper_arm", "forearm", "slider")
+    assert "tail[0]" in model.body_names and "tool" in model.frames
+
+
+def test_a_missing_urdf_link_names_the_links_near_it(urdf_folder):
+    expect(ModelError, lambda: read_in(urdf_folder, URDF.replace('"tool"', '"tools"')),
+           "robot.toml: [beams.tail] parent = 'tools'", "did you mean 'tool'")
+
+
+def test_a_base_next_to_a_urdf_is_refused(urdf_folder):
+    expect(ModelError, lambda: read_in(urdf_folder, URDF.replace('parent = "tool"\n', "")),
+           "[beams.tail] parent = None: is required: the URDF's root link is the base")
+
+
+def test_a_bad_urdf_is_named(urdf_folder):
+    (urdf_folder / "robot.urdf").write_text("<robot><link name='a'>")
+    expect(ModelError, lambda: read_in(urdf_folder, URDF), "robot.toml: [model] urdf:",
+           "robot.urdf", "not valid XML", "(line 2)")

@@ -44,10 +44,11 @@ def test_the_pages_examples_read_under_the_schema():
 def test_the_page_documents_every_key_of_every_table(table):
     assert set(TITLES) == set(TABLES)
     text = section(TITLES[table])
-    documented = set(re.findall(r"^\| `(\w+)` \|", text, re.M))
-    assert documented == set(TABLES[table]), table
-    for key in TABLES[table].values():
+    rows = dict(re.findall(r"^\| `(\w+)` \|(.*)$", text, re.M))
+    assert set(rows) == set(TABLES[table]), table
+    for name, key in TABLES[table].items():
         assert set(key.types) <= set(TYPES) and key.doc
+        assert key.doc[1:].replace("<name>", "NAME") in rows[name], name   # the schema's words
 
 
 def test_the_page_names_every_class_of_every_family():

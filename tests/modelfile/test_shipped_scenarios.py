@@ -35,7 +35,7 @@ def test_mav_file_is_the_calibrated_scenario():
 
 def test_fish_file_is_the_scenario():
     duration = 0.01
-    reference = dead_fish_kvs.run(duration=duration, progress=False)
+    reference = dead_fish_kvs.run(duration=duration, samples_per_period=1000, progress=False)
     samples = len(reference.trajectory)
     trajectory = load_model_file(scenario_file("dead-fish-kvs")).simulate(
         duration=duration, samples=samples, progress=False)

@@ -247,6 +247,8 @@ class Reader:
             if not any(_has_type(item, kind) for kind in spec.types):
                 raise self.error(table, prefix + name, item,
                                  f"must be {' or '.join(TYPES[t] for t in spec.types)}")
+            if spec.positive and not np.all(np.asarray(item, dtype=float) > 0):
+                raise self.error(table, prefix + name, item, "must be > 0")
             if spec.choices and item not in spec.choices:
                 raise self.error(table, prefix + name, item,
                                  f"must be one of {list(spec.choices)}"
@@ -368,8 +370,6 @@ class Reader:
         self.call("motions", "", compile_laws, model, motions, torques)
         simulation = self.table(document.get("simulation"), "simulation", "simulation")
         settings = {key: value for key, value in simulation.items() if key != "duration"}
-        if simulation["duration"] <= 0:
-            raise self.error("simulation", "duration", simulation["duration"], "must be > 0 s")
         outputs = self.table(document.get("outputs", {}), "outputs", "outputs")
         return ModelFile(
             name=outputs.get("name", Path(self.source).stem), source=self.source, text=self.text,

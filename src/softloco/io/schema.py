@@ -35,12 +35,14 @@ from softloco.model.points import ElongatedBody, LiftingSurface, PointCloud
 @dataclass(frozen=True)
 class Key:
     """One key of a table: its ``types`` (names of :data:`TYPES`), what it means (``doc``,
-    with its unit and default), whether it is ``required``, and its allowed ``choices``."""
+    with its unit and default), whether it is ``required``, its allowed ``choices``, and
+    whether its numbers must be ``positive``."""
 
     types: tuple
     doc: str
     required: bool = False
     choices: tuple = ()
+    positive: bool = False
 
 
 #: value type -> what it accepts (the words of the error messages and of the reference page)
@@ -152,22 +154,26 @@ TABLES = {
         dq=Key(("table",), "joint velocities, as q; zero by default"),
     ),
     "simulation": _keys(
-        duration=Key(("number",), "simulated time, s", required=True),
+        duration=Key(("number",), "simulated time, s", required=True, positive=True),
         method=Key(("string",), "integrator; dop853 by default",
                    choices=("dop853", "dopri5", "radau", "rk4")),
-        rtol=Key(("number",), "relative tolerance; 1e-6 by default"),
-        atol=Key(("number", "vector"), "absolute tolerance; 1e-9 by default"),
-        dt=Key(("number",), "step of rk4 or of adaptive=false, first step otherwise, s"),
+        rtol=Key(("number",), "relative tolerance; 1e-6 by default", positive=True),
+        atol=Key(("number", "vector"), "absolute tolerance: one, or one per component of the "
+                                       "state [theta, base twist, q, dq]; 1e-9 by default",
+                 positive=True),
+        dt=Key(("number",), "step of rk4 or of adaptive=false, first step otherwise, s",
+               positive=True),
         adaptive=Key(("boolean",), "adapt the step (true by default)"),
-        max_step=Key(("number",), "largest step, s"),
-        min_step=Key(("number",), "smallest step, s (a smaller one stops the run)"),
+        max_step=Key(("number",), "largest step, s", positive=True),
+        min_step=Key(("number",), "smallest step, s (a smaller one stops the run)",
+                     positive=True),
         samples=Key(("integer",), "evenly spaced output samples on [0, duration]; 201 by "
-                                  "default"),
+                                  "default", positive=True),
         sample_times=Key(("vector",), "increasing output times, s (instead of samples)"),
         fixed_base=Key(("boolean",), "hold the base acceleration at zero (false by default)"),
-        max_energy=Key(("number",), "divergence limit on the energy, J"),
+        max_energy=Key(("number",), "divergence limit on the energy, J", positive=True),
         max_strain=Key(("number",), "divergence limit on a sprung joint's deformation; 2 pi "
-                                    "by default"),
+                                    "by default", positive=True),
     ),
     "outputs": _keys(
         name=Key(("string",), "stem of the files 'softloco run' writes (<name>.h5, "
