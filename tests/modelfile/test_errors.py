@@ -163,21 +163,11 @@ def test_the_line_is_that_of_the_key_in_its_table():
     assert lines[10].startswith("mass = 0.2"), message
 
 
-URDF = """\
-[model]
-urdf = "robot.urdf"
-
-[beams.tail]
-parent = "tool"
-length = 0.2
-section = { kind = "CircularSection", radius = 0.01 }
-density = 1000.0
-young_modulus = 1e6
-shear_modulus = 3e5
-
-[simulation]
-duration = 0.1
-"""
+#: VALID's tail on the link "tool" of the URDF arm
+URDF = ('[model]\nurdf = "robot.urdf"\n\n'
+        + VALID[VALID.index("[beams.tail]"):VALID.index("[flows.current]")].replace(
+            'parent = "torso"', 'parent = "tool"')
+        + "[simulation]\nduration = 0.1\n")
 
 
 @pytest.fixture
