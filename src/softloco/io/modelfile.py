@@ -430,6 +430,7 @@ class Reader:
                 self._add_subtree(builder, child, pending)
 
     def add_bodies(self, builder, name, value):
+        """Add the rigid body of the table [bodies.name] (the base if it has no parent)."""
         table = f"bodies.{name}"
         inertia = self.call(table, "", RigidInertia, value["mass"],
                             self.vector(value.get("com", [0.0, 0.0, 0.0]), 3, table, "com"),
@@ -456,6 +457,7 @@ class Reader:
         return self.matrix(value, (3, 3), table, "inertia")
 
     def add_beams(self, builder, name, value):
+        """Add the beam of the table [beams.name]: its Beam, discretized as it says."""
         table = f"beams.{name}"
         physical = {key: self.argument(item, table, key, key) for key, item in value.items()
                     if key in beam_keys()}
@@ -469,6 +471,7 @@ class Reader:
                   self.placement(value.get("placement"), table, "placement"), discretization)
 
     def add_frames(self, builder, name, value):
+        """Add the frame of the table [frames.name]."""
         table = f"frames.{name}"
         self.call(table, "body", builder.add_frame, name, value["body"],
                   self.placement(value.get("placement"), table, "placement"))
@@ -490,7 +493,7 @@ class Reader:
         self.table(value, "", table, keys=_any_keys(value))
         out = {}
         for key, item in value.items():
-            joint = key.split("[")[0]
+            joint = key if key in model.joint_names else key.rpartition("[")[0]
             if joint not in model.joint_names:
                 raise self.error(table, key, item, "no joint of that name with degrees of "
                                  f"freedom{_suggestion(joint, model.joint_names)}")
@@ -501,6 +504,7 @@ class Reader:
         return out
 
     def law(self, value, table, key):
+        """A law object, or a number (a constant torque) as it is."""
         if _is_number(value):
             return value
         return self.construct(value, "law", table, key)
