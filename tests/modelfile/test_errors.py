@@ -63,6 +63,7 @@ def changed(old, new):
 def test_the_valid_file_reads():
     spec = read(VALID)
     assert spec.model.nb == 5 and spec.duration == 0.1 and len(spec.loads) == 1
+    assert list(read(changed("arm = { kind", '"arm[0]" = { kind')).motions) == ["arm[0]"]
 
 
 CASES = {
@@ -107,6 +108,9 @@ CASES = {
     "law on a joint that does not exist": ("arm = { kind", "arn = { kind",
                                            ["[motions] arn", "no joint of that name",
                                             "did you mean 'arm'"]),
+    "law on a coordinate that does not exist": ("arm = { kind", '"arm[1]" = { kind',
+                                                ["[motions]", "'arm[1]'",
+                                                 "coordinate index must be in [0, 1)"]),
     "unknown law": ('kind = "Harmonic"', 'kind = "Harmonik"',
                     ["[motions] arm.kind = 'Harmonik'", "did you mean 'Harmonic'"]),
     "bad law parameter": ("frequency = 1.0", "frequency = 1.0, ramp = -1.0",

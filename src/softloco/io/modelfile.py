@@ -493,7 +493,8 @@ class Reader:
         self.table(value, "", table, keys=_any_keys(value))
         out = {}
         for key, item in value.items():
-            joint = key if key in model.joint_names else key.rpartition("[")[0]
+            indexed = key not in model.joint_names and key.endswith("]")
+            joint = key.rpartition("[")[0] if indexed else key
             if joint not in model.joint_names:
                 raise self.error(table, key, item, "no joint of that name with degrees of "
                                  f"freedom{_suggestion(joint, model.joint_names)}")
