@@ -105,3 +105,10 @@ def test_print_shows_a_summary(saved):
     assert text.startswith("Trajectory(completed, 11 samples, t = 0 .. 0.002 s, 12 bodies, "
                            "25 coordinates, 200 steps")
     assert "array" not in text and "13 in all" in text
+
+
+def test_a_model_not_made_by_a_builder_has_no_description():
+    model = python_model()
+    model.construction = ()
+    with pytest.raises(softloco.ModelError, match="was not made by a ModelBuilder"):
+        construction.describe_model(model)

@@ -26,6 +26,9 @@ CALLS = ("add_base", "add_body", "add_beam", "add_frame")
 def describe_model(model):
     """``{"gravity": [3], "calls": [{"call": method, "arguments": {...}}]}`` of ``model``
     (JSON-serialisable); raises :class:`ModelError` naming what cannot be described."""
+    if not model.construction:
+        raise field_error(ModelError, "model", model, "was not made by a ModelBuilder: it has "
+                                                      "no construction to describe")
     calls = []
     for k, (call, arguments) in enumerate(model.construction):
         if call not in CALLS:
