@@ -187,6 +187,7 @@ def _overview_figure(run, out):
 
 
 def _run_file(args):
+    """'softloco run FILE.toml': the file's run, its result file, metrics and figure."""
     spec = _model_file(args)
     args.out = args.out or f"out/{spec.name}"
     _check_arguments(args)
@@ -202,28 +203,37 @@ def _run_file(args):
     return 0 if trajectory.status == "completed" else 1
 
 
-def _check_file(args):
+def _file_summary(spec):
+    """(label, text) rows of 'softloco check': bodies and beams, coordinates, mass, loads,
+    laws, simulation, and the first six natural frequencies (Hz) about the initial
+    configuration at rest, the base clamped, without loads."""
     from softloco.dynamics.statics import natural_frequencies
 
-    spec = _model_file(args)
     model, state = spec.model, spec.initial_state
     beams = [f"{name} (GeometricallyExact)" for name in model.beams] + [
         f"{model.body_names[j]} (FloatingFrame)" for j in model.modal_bodies]
     modal = int((~model.joint_coordinates).sum())
     frequencies, _ = natural_frequencies(model, state.q, state.base_pose, count=6)
     shown = ", ".join(f"{value / (2 * math.pi):.4g}" for value in frequencies)
+    return (
+        ("bodies", f"{model.nb} (base {model.body_names[0]!r}); beams: "
+                   f"{', '.join(beams) or 'none'}"),
+        ("coordinates", f"{model.nv} ({model.nv - modal} joint, {modal} modal)"),
+        ("total mass", f"{model.total_mass:.6g} kg"),
+        ("loads", ", ".join(type(load).__name__ for load in spec.loads) or "none"),
+        ("laws", f"{len(spec.motions)} motions, {len(spec.torques)} torques"),
+        ("simulation", f"{spec.duration:g} s, {spec.settings.get('method', 'dop853')}, "
+                       f"{spec.settings.get('samples', 'default')} samples"),
+        ("frequencies", f"{shown} Hz (the first {len(frequencies)}, about the initial "
+                        "configuration at rest, base clamped, without loads)"))
+
+
+def _check_file(args):
+    """'softloco check FILE.toml': read the file (any problem is an error) and summarize it."""
+    spec = _model_file(args)
+    rows = _file_summary(spec)
     print(f"{spec.source}: valid")
-    for label, value in (
-            ("bodies", f"{model.nb} (base {model.body_names[0]!r}); beams: "
-                       f"{', '.join(beams) or 'none'}"),
-            ("coordinates", f"{model.nv} ({model.nv - modal} joint, {modal} modal)"),
-            ("total mass", f"{model.total_mass:.6g} kg"),
-            ("loads", ", ".join(type(load).__name__ for load in spec.loads) or "none"),
-            ("laws", f"{len(spec.motions)} motions, {len(spec.torques)} torques"),
-            ("simulation", f"{spec.duration:g} s, {spec.settings.get('method', 'dop853')}, "
-                           f"{spec.settings.get('samples', 'default')} samples"),
-            ("frequencies", f"{shown} Hz (the first {len(frequencies)}, about the initial "
-                            "configuration at rest, base clamped, without loads)")):
+    for label, value in rows:
         print(f"  {label:<12} {value}")
     return 0
 
