@@ -207,3 +207,12 @@ def test_a_bad_urdf_is_named(urdf_folder):
     (urdf_folder / "robot.urdf").write_text("<robot><link name='a'>")
     expect(ModelError, lambda: read_in(urdf_folder, URDF), "robot.toml: [model] urdf:",
            "robot.urdf", "not valid XML", "(line 2)")
+
+
+def test_the_line_of_a_key_in_a_sub_table():
+    from softloco.scenarios.files import scenario_file
+
+    text = scenario_file("dead-fish-kvs").read_text().replace("peak = 18e-3", "peak = -18e-3")
+    line = next(k for k, row in enumerate(text.splitlines(), 1) if "peak = -18e-3" in row)
+    expect(ModelError, lambda: loads_model_file(text, "fish.toml"), "[beams.fish]",
+           "peak = -0.018", f"(line {line})")

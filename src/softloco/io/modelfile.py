@@ -199,7 +199,9 @@ class Reader:
                 break
             if first and assignment.match(self.lines[k]):
                 return k + 1
-        return starts[index] + 1 if starts[index] >= 0 else None
+        nested = self._line(f"{name}.{first}" if name else first,
+                            key.partition(".")[2]) if first and index == 0 else None
+        return nested or (starts[index] + 1 if starts[index] >= 0 else None)
 
     def _where(self, table, key, hint=""):
         """``<file>: [table] key`` and `` (line n)`` of an error: the line of ``key``, else of
