@@ -91,6 +91,7 @@ def test_urdf_with_beams_equals_the_robot_built_by_hand():
 def test_load_urdf_is_the_builder_built():
     assert_same_dynamics(softloco.load_urdf(ARM, gravity=GRAVITY),
                          softloco.urdf_builder(ARM, gravity=GRAVITY).build(), rtol=0.0)
+    assert softloco.ModelBuilder.from_urdf is softloco.urdf_builder
 
 
 def test_a_body_on_a_frame_sits_at_the_frame():

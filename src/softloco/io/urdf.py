@@ -89,6 +89,9 @@ def urdf_builder(path, gravity=(0.0, 0.0, -9.81), merge_fixed=True):
     return _builder(data, f"URDF file {os.fspath(path)!r}", gravity, merge_fixed)
 
 
+ModelBuilder.from_urdf = staticmethod(urdf_builder)
+
+
 def load_urdf(path, gravity=(0.0, 0.0, -9.81), merge_fixed=True):
     """Load a URDF file into a free-floating :class:`~softloco.model.Model`:
     ``urdf_builder(path, gravity, merge_fixed).build()`` (see :func:`urdf_builder`).

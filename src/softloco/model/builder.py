@@ -77,6 +77,12 @@ class ModelBuilder:
     #: sets this to ``GeometricallyExact`` when it is imported (as ``import softloco`` does).
     default_discretization = None
 
+    #: ``ModelBuilder.from_urdf(path, gravity=..., merge_fixed=True)``: a builder holding a
+    #: URDF robot, to add beams and bodies on its links
+    #: (:func:`softloco.io.urdf.urdf_builder`). The model layer reads no files;
+    #: ``softloco.io.urdf`` sets this when it is imported (as ``import softloco`` does).
+    from_urdf = None
+
     def __init__(self, gravity=(0.0, 0.0, -9.81)):
         self.gravity = as_float_array(gravity, (3,), "gravity", ModelError)
         self._bodies = []
