@@ -1,6 +1,7 @@
 """Python builder of a mobile multibody system: a reference body and a tree of bodies."""
 
 import functools
+import inspect
 from dataclasses import dataclass
 
 import numpy as np
@@ -28,7 +29,9 @@ class BodyDescription:
 
 def _transactional(method):
     """Make a failed ``add_*`` call leave the builder as it was (calls made inside it, such as
-    a beam's segments, are part of the outer call)."""
+    a beam's segments, are part of the outer call), and record a successful outer call in
+    :attr:`ModelBuilder.calls`."""
+    signature = inspect.signature(method)
 
     @functools.wraps(method)
     def call(self, *args, **kwargs):
@@ -37,13 +40,16 @@ def _transactional(method):
         saved = self._description()
         self._in_call = True
         try:
-            return method(self, *args, **kwargs)
+            result = method(self, *args, **kwargs)
         except BaseException:
             (self._bodies, self._names, self._joint_names, self._frames, self._beams,
              self._point_sets) = saved
             raise
         finally:
             self._in_call = False
+        arguments = signature.bind(self, *args, **kwargs).arguments
+        self.calls.append((method.__name__, {k: v for k, v in arguments.items() if k != "self"}))
+        return result
 
     return call
 
@@ -71,6 +77,12 @@ class ModelBuilder:
     #: sets this to ``GeometricallyExact`` when it is imported (as ``import softloco`` does).
     default_discretization = None
 
+    #: ``ModelBuilder.from_urdf(path, gravity=..., merge_fixed=True)``: a builder holding a
+    #: URDF robot, to add beams and bodies on its links
+    #: (:func:`softloco.io.urdf.urdf_builder`). The model layer reads no files;
+    #: ``softloco.io.urdf`` sets this when it is imported (as ``import softloco`` does).
+    from_urdf = None
+
     def __init__(self, gravity=(0.0, 0.0, -9.81)):
         self.gravity = as_float_array(gravity, (3,), "gravity", ModelError)
         self._bodies = []
@@ -80,6 +92,10 @@ class ModelBuilder:
         self._beams = {}
         self._point_sets = {}
         self._in_call = False
+        #: the outer ``add_*`` calls made so far, ``(method name, {parameter: argument})``:
+        #: replaying them on a new builder with this gravity builds the same model
+        #: (``add_point_set`` called from outside an ``add_*`` call is recorded too)
+        self.calls = []
 
     def _description(self):
         """Copies of everything the ``add_*`` methods change (O(bodies), a few us each; the beam
@@ -113,7 +129,8 @@ class ModelBuilder:
         name : str
             Unique body name.
         parent : str
-            Name of a body already added.
+            Name of a body already added, of a beam (the body hangs at its tip) or of a frame
+            (:meth:`add_frame`: ``placement`` is then relative to the frame).
         joint : Joint
             From :func:`FixedJoint`, :func:`RevoluteJoint`, :func:`PrismaticJoint`,
             :func:`ExponentialJoint`.
@@ -138,6 +155,7 @@ class ModelBuilder:
         joint_name = name if joint_name is None else joint_name
         if not isinstance(joint_name, str) or not joint_name or joint_name in self._joint_names:
             raise field_error(ModelError, "joint_name", joint_name, "must be a new non-empty string")
+        parent, placement = self._frame_parent(parent, placement)
         if parent in self._beams:
             parent, joint, placement = self._beam_tip(parent, joint, placement, joint_name)
         if parent not in self._names:
@@ -165,6 +183,8 @@ class ModelBuilder:
         if point_set.name in self._point_sets:
             raise field_error(ModelError, "point_set", point_set.name, "already has points")
         self._point_sets[point_set.name] = point_set.check()
+        if not self._in_call:
+            self.calls.append(("add_point_set", {"point_set": point_set}))
 
     @_transactional
     def add_beam(self, name, beam, parent=None, placement=None, discretization=None):
@@ -177,7 +197,8 @@ class ModelBuilder:
             joints ``name.strain[k]``; floating-frame: one modal body ``name``.
         beam : softloco.bodies.Beam
         parent : str, optional
-            Body (or beam, meaning its tip) to which the beam's root is clamped. ``None`` makes
+            Body (or beam, meaning its tip, or frame, the placement then relative to it) to
+            which the beam's root is clamped. ``None`` makes
             the beam's first segment the free-floating reference body (the beam must then be
             the first thing added): the root is a free end.
         placement : (4, 4) array, optional
@@ -198,12 +219,23 @@ class ModelBuilder:
                               "must be GeometricallyExact(...) or FloatingFrame(...)")
         if name in self._beams or name in self._names:
             raise field_error(ModelError, "name", name, "is already used by a body or beam")
+        parent, placement = self._frame_parent(parent, placement)
         if parent is not None and parent in self._beams:
             parent, _, placement = self._beam_tip(parent, None, placement, name)
         layout = discretization.add_to(self, name, beam, parent, placement)
         if layout is not None:
             self._beams[name] = layout
         return name
+
+    def _frame_parent(self, parent, placement):
+        """``(parent, placement)`` with a frame as parent replaced by its body and the placement
+        (4, 4, relative to the frame; identity if None) by the one in that body's frame."""
+        if not isinstance(parent, str) or parent not in self._frames:
+            return parent, placement
+        body, frame = self._frames[parent]
+        relative = np.eye(4) if placement is None else as_rigid_transform(
+            placement, f"placement relative to frame {parent!r}", ModelError)
+        return body, frame @ relative
 
     def _beam_tip(self, beam_name, joint, placement, joint_name):
         """Parent body, joint and placement for something attached at a beam's tip (the beam's
@@ -227,6 +259,14 @@ class ModelBuilder:
         )
         self._frames[name] = (body, placement)
         return name
+
+    def names(self):
+        """The names of the bodies, beams and frames added so far (the possible parents)."""
+        return (*(body.name for body in self._bodies), *self._beams, *self._frames)
+
+    def __contains__(self, name):
+        """Whether ``name`` is a body, a beam or a frame of the builder (a possible parent)."""
+        return name in self._names or name in self._beams or name in self._frames
 
     def _check_name(self, name):
         if not isinstance(name, str) or not name:
@@ -290,6 +330,7 @@ class ModelBuilder:
             beams=dict(self._beams),
             modal_bodies={j: body.modal for j, body in enumerate(self._bodies) if body.modal},
             point_sets=tuple(self._point_sets.values()),
+            construction=tuple(self.calls),
         )
 
 
