@@ -13,7 +13,9 @@ each size times, in the same run and after warm-up (Numba compilation):
   as views into it, nothing allocated), the counterpart of Pinocchio's ``Data``;
 * ``kernel``: ``mixed_dynamics_kernel(..., full_outputs=False)``: the passes the integrators'
   evaluation runs (``softloco.integrate.system.evaluate``, laws and loads aside), with the
-  arrays prepared once.
+  arrays prepared once;
+* on revolute trees, ``inverse_dynamics(..., base_acceleration=..., workspace=ws)`` against
+  ``pin.rnea`` (the same equations once the base acceleration is imposed).
 
 Each time is the best over ``--repeat`` ``timeit`` rounds of a loop long enough to last about
 ``--min-time`` seconds, divided by the loop length; the three calls are interleaved round by
@@ -252,11 +254,36 @@ def run_case(n, topology, repeat, min_time, joint="revolute"):
                 f"base {row['err_base']:.2e}, joints {row['err_joint']:.2e}"
             )
         functions = {"pin": lambda: pin.aba(pm, data, q, v, tau_pin)}
+        if joint == "revolute":
+            functions.update(inverse_timings(model, pm, state, rng, row))
     else:
         functions = {}
     functions.update(softloco=public, workspace=with_workspace, kernel=kernel)
     row.update(best_times(functions, repeat, min_time))
     return row
+
+
+def inverse_timings(model, pm, state, rng, row):
+    """Inverse dynamics with the base acceleration imposed, with a workspace, against
+    ``pin.rnea`` (the same equations: the wrench driving the base and the joint torques),
+    checked once; returns the two functions to time."""
+    acceleration = rng.normal(size=6 + model.nv)
+    ws = softloco.Workspace(model)
+    data = pm.createData()
+    q, v = pin_configuration(state)
+
+    def inverse():
+        return softloco.inverse_dynamics(model, state, joint_acceleration=acceleration[6:],
+                                         base_acceleration=acceleration[:6], workspace=ws)
+
+    result = inverse()
+    reference = pin.rnea(pm, data, q, v, acceleration)
+    ours = np.concatenate([result.body_wrench[0], result.joint_torque])
+    row["err_inverse"] = relative_error(ours, reference)
+    if row["err_inverse"] > AGREEMENT_TOLERANCE:
+        raise SystemExit(f"softloco's inverse dynamics and pin.rnea disagree ({model.nb} bodies):"
+                         f" relative error {row['err_inverse']:.2e}")
+    return {"rnea": lambda: pin.rnea(pm, data, q, v, acceleration), "inverse": inverse}
 
 
 def slope(rows, key, n_min=50):
@@ -282,6 +309,13 @@ def print_table(rows):
         err = f"{max(r['err_base'], r['err_joint']):8.1e}" if has_pin else f"{'n/a':>8}"
         print(f"{r['n']:6d} {r['joint']:>9} {r['topology']:>9} {pin_us} {r['softloco'] * 1e6:12.2f} {ratio} "
               f"{r['workspace'] * 1e6:13.2f} {wratio} {r['kernel'] * 1e6:10.2f} {kratio} {err}")
+    inverse = [r for r in rows if "inverse" in r]
+    if inverse:
+        print("\ninverse dynamics (base acceleration imposed) with a workspace against pin.rnea:")
+        for r in inverse:
+            print(f"  {r['n']:4d} {r['topology']:>9}: rnea {r['rnea'] * 1e6:8.2f} us, softloco "
+                  f"{r['inverse'] * 1e6:8.2f} us, ratio {r['inverse'] / r['rnea']:5.2f}, "
+                  f"rel err {r['err_inverse']:.1e}")
     wrong = [r for r in rows if "err_pin_aba" in r]
     if wrong:
         print("\nPinocchio's aba on spherical trees, relative error against its own dense solve "
@@ -311,6 +345,10 @@ def print_table(rows):
               f"{worst('workspace', small):.2f}; evaluation path <= 0.9 from 50 bodies -> worst "
               f"{worst('kernel', big):.2f}; without a workspace, worst {worst('softloco', big):.2f}"
               f"; slope <= 1.1 -> worst {worst_slope:.3f}")
+        big_inverse = [r for r in big if "inverse" in r]
+        if big_inverse:
+            print(f"inverse dynamics with a workspace against rnea from 50 bodies -> worst "
+                  f"{max(r['inverse'] / r['rnea'] for r in big_inverse):.2f}")
 
 
 def main(argv=None):
