@@ -103,10 +103,12 @@ _STATE_NOT_FINITE, _MASK_INADMISSIBLE, _INPUT_NOT_FINITE = 1, 2, 3
 
 
 @numba.njit(cache=True)
-def _checked_dynamics(model, ws, base_pose, base_twist, q, dq, imposed, ddq_imposed,
-                      tau_imposed, base_imposed, base_acceleration, wrench, added, added_modal):
-    """:func:`mixed_dynamics_kernel` with every output, after a compiled check of the inputs'
-    values; returns 0, or the code of what was wrong (nothing computed)."""
+def _checked_dynamics(ws, base_pose, base_twist, q, dq, imposed, ddq_imposed, tau_imposed,
+                      base_imposed, base_acceleration, wrench, added, added_modal):
+    """:func:`mixed_dynamics_kernel` with every output on the workspace's model, after a
+    compiled check of the inputs' values; returns 0, or the code of what was wrong (nothing
+    computed)."""
+    model = ws.model
     if not (_finite(base_pose) and _finite(base_twist) and _finite(q) and _finite(dq)):
         return _STATE_NOT_FINITE
     if not _admissible_mask(model, imposed):
@@ -188,9 +190,9 @@ def mixed_dynamics(model, state, imposed=None, joint_acceleration=None, joint_to
              else _array(added_inertia, (model.nb, 6, 6), "added_inertia"))
     modal = modal_inertia_or_none(model, added_modal_inertia)
     try:
-        code = _checked_dynamics(model.data, workspace.data, state.base_pose, state.base_twist,
-                                 state.q, state.dq, mask, ddq, tau, base_imposed, base_ddq,
-                                 wrench, added, modal)
+        code = _checked_dynamics(workspace.data, state.base_pose, state.base_twist, state.q,
+                                 state.dq, mask, ddq, tau, base_imposed, base_ddq, wrench, added,
+                                 modal)
     except SingularInertiaError as error:
         raise error.for_model(model) from None
     if code == _STATE_NOT_FINITE:

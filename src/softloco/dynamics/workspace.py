@@ -39,7 +39,8 @@ body_acceleration   (nb, 6)           d eta_j/dt, body frame (output)
 ==================  ================  ==========================================================
 
 The remaining fields are (6,), (6, 6), (4, 4), (NE, NE), (6, NE) and (2, NE) scratch of the
-passes.
+passes, and ``model``, the model's :class:`~softloco.model.data.ModelData` (a call from Python
+then passes one structure: each costs about 0.5 us to pass).
 """
 
 import threading
@@ -52,6 +53,7 @@ from numba.core import types
 from numba.experimental import structref
 
 from softloco.errors import StateError, field_error
+from softloco.model.data import MODEL_DATA_TYPE
 from softloco.model.model import Model
 
 
@@ -80,14 +82,17 @@ _ARRAYS = {
         "m", "m_inv"),
 }
 FIELDS = tuple((name, types.Array(types.float64, ndim, "C"))
-               for ndim, names in _ARRAYS.items() for name in names)
+               for ndim, names in _ARRAYS.items() for name in names) + (("model", MODEL_DATA_TYPE),)
 WORKSPACE_TYPE = WorkspaceDataType(list(FIELDS))
 
 
 @numba.njit(cache=True)
-def new_workspace_data(nb, nv, NE):
-    """A :class:`WorkspaceData` for nb bodies, nv coordinates and NE modes at most (zeroed)."""
+def new_workspace_data(model, nb, nv, NE):
+    """A :class:`WorkspaceData` for the :class:`~softloco.model.data.ModelData` ``model`` of nb
+    bodies, nv coordinates and NE modes at most (arrays zeroed; ``ws.model`` is ``model``, so
+    that a call from Python passes one structure)."""
     ws = structref.new(WORKSPACE_TYPE)
+    ws.model = model
     ws.base_acceleration = np.zeros(6)
     ws.ddq = np.zeros(nv)
     ws.tau = np.zeros(nv)
@@ -208,7 +213,8 @@ class Workspace:
         if not isinstance(model, Model):
             raise field_error(StateError, "model", model, "must be a softloco Model")
         self.model = model
-        self.data = new_workspace_data(model.nb, model.nv, model.modal_point_shapes.shape[3])
+        self.data = new_workspace_data(model.data, model.nb, model.nv,
+                                       model.modal_point_shapes.shape[3])
         self.result = DynamicsResult(*_outputs(self.data))
         #: the inputs of a call that gives none: no coordinate imposed, zero vectors (writable
         #: like the caller's arrays, so both share one compiled specialisation; never written)
