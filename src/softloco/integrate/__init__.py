@@ -6,8 +6,16 @@ integrators with compiled loops; joint laws in :mod:`softloco.integrate.laws`. S
 docs/integration.md.
 """
 
+from softloco.integrate.beam_laws import (
+    CurvatureWave,
+    PolynomialEnvelope,
+    TabulatedEnvelope,
+    TabulatedStrainField,
+)
 from softloco.integrate.laws import (
     PD,
+    BasePD,
+    BeamLaw,
     Constant,
     Damper,
     Harmonic,
@@ -23,7 +31,8 @@ from softloco.integrate.runner import DivergenceError, coordinate_names, simulat
 from softloco.integrate.trajectory import Statistics, Trajectory
 
 __all__ = [
-    "PD", "Constant", "Damper", "DivergenceError", "Harmonic", "Spring", "Statistics",
-    "Tabulated", "TimeLaw", "TorqueLaw", "TorqueProfile", "Trajectory", "UserMotion",
-    "UserTorque", "coordinate_names", "simulate",
+    "PD", "BasePD", "BeamLaw", "Constant", "CurvatureWave", "Damper", "DivergenceError",
+    "Harmonic", "PolynomialEnvelope", "Spring", "Statistics", "Tabulated", "TabulatedEnvelope",
+    "TabulatedStrainField", "TimeLaw", "TorqueLaw", "TorqueProfile", "Trajectory",
+    "UserMotion", "UserTorque", "coordinate_names", "simulate",
 ]

@@ -6,9 +6,15 @@ A *time law* is a function of time with two derivatives, ``r(t), r_dot(t), r_ddo
 (``simulate(motions=...)``), be the target of a :class:`PD` controller, or be a torque profile.
 
 A *torque law* gives an actuation torque that may depend on the joint's state: :class:`Spring`,
-:class:`Damper`, :class:`PD`, :class:`TorqueProfile`, a number (constant torque), or
-:class:`UserTorque` (a Python callable). Several laws on one coordinate add up; the joint's own
-passive spring-damper (from the model) acts in addition.
+:class:`Damper`, :class:`PD` (optionally saturated), :class:`TorqueProfile`, a number (constant
+torque), or :class:`UserTorque` (a Python callable). Several laws on one coordinate add up; the
+joint's own passive spring-damper (from the model) acts in addition. :class:`BasePD`, keyed by
+the reference body's name, is a saturated PD controller of the base pose and twist whose output
+is a wrench on the base.
+
+A *whole-beam law* (:class:`BeamLaw`, in :mod:`softloco.integrate.beam_laws`) imposes one strain
+component on every strain joint of a geometrically exact beam; it expands into one time law per
+coordinate, so it is evaluated like any other.
 
 Every law except the two ``User*`` ones is compiled into flat arrays (:func:`compile_laws`) and
 evaluated inside the compiled integrator at no Python cost. A ``User*`` law runs Python at every
@@ -24,7 +30,9 @@ import numpy as np
 from scipy.interpolate import CubicSpline
 
 from softloco.errors import ModelError, StateError, field_error
-from softloco.validation import as_number
+from softloco.integrate.time_series import read_time_series
+from softloco.spatial.lie import log_so3
+from softloco.validation import as_float_array, as_number, as_rigid_transform
 
 LAW_HARMONIC = 0
 LAW_SPLINE = 1
@@ -126,6 +134,18 @@ class Tabulated(TimeLaw):
         # coefficients of (t - times[k])^3, ^2, ^1, ^0 on interval k
         self._coefficients = np.ascontiguousarray(spline.c.T)
 
+    @classmethod
+    def from_csv(cls, path, column, time_column=None, bc_type="not-a-knot", periodic=False):
+        """The spline through column ``column`` of the CSV file ``path`` against its time column.
+
+        The file has a header row naming its columns and one row of numbers per sample;
+        ``time_column`` (default: the first column) holds the times in s, strictly increasing.
+        Missing files, unknown columns, non-numeric cells and non-increasing times raise a
+        :class:`~softloco.errors.ModelError` naming the file and the column.
+        """
+        times, values = read_time_series(path, column, time_column)
+        return cls(times, values, bc_type=bc_type, periodic=periodic)
+
     def describe(self):
         return {"law": "Tabulated", "times": self.times.tolist(), "values": self.values.tolist(),
                 "bc_type": self.bc_type, "periodic": self.periodic}
@@ -190,22 +210,87 @@ class Damper(TorqueLaw):
         object.__setattr__(self, "damping", _finite(self.damping, "damping"))
 
 
+def _limit(value, field):
+    """A saturation bound (> 0, inf: none) as a float."""
+    return as_number(value, field, ModelError, minimum=0.0, allow_inf=True)
+
+
 @dataclass(frozen=True, eq=False)
 class PD(TorqueLaw):
-    """``tau = -kp (q - r(t)) - kd (dq - r_dot(t))`` tracking ``target`` (a TimeLaw or a number)."""
+    """``tau = clip(-kp (q - r(t)) - kd (dq - r_dot(t)), -limit, limit)`` tracking ``target``.
+
+    Parameters
+    ----------
+    kp : float        N m/rad (or N/m; 1/m-strain units: N m^2 for a beam curvature).
+    kd : float        N m s/rad (or N s/m).
+    target : TimeLaw or float   the set point r(t), rad or m (a number: constant).
+    limit : float     saturation of the torque, N m or N (> 0; inf, the default: none).
+
+    A PD has no state: no integral term and no rate limit (both would need controller states
+    integrated with the system, which the state vector does not carry; docs/integration.md).
+    """
 
     kp: float
     kd: float
     target: Any = 0.0
+    limit: float = math.inf
 
     def __post_init__(self):
         object.__setattr__(self, "kp", _finite(self.kp, "kp"))
         object.__setattr__(self, "kd", _finite(self.kd, "kd"))
+        object.__setattr__(self, "limit", _limit(self.limit, "limit"))
         if not isinstance(self.target, TimeLaw):
             object.__setattr__(self, "target", Constant(_finite(self.target, "target")))
 
     def describe(self):
-        return {"law": "PD", "kp": self.kp, "kd": self.kd, "target": self.target.describe()}
+        return {"law": "PD", "kp": self.kp, "kd": self.kd, "target": self.target.describe(),
+                "limit": self.limit}
+
+
+def _six(value, field, minimum=None):
+    """A number or 6 numbers as a (6,) float array (>= ``minimum`` if given, inf allowed then)."""
+    array = np.broadcast_to(np.asarray(value, dtype=float), (6,)).copy() \
+        if np.ndim(value) == 0 or np.shape(value) == (6,) else None
+    finite = array is not None and (np.all(np.isfinite(array)) if minimum is None
+                                    else not np.any(np.isnan(array)))
+    if not finite or (minimum is not None and np.any(array <= minimum)):
+        bound = "" if minimum is None else f" > {minimum:g} (inf: none)"
+        raise field_error(ModelError, field, value, f"must be a number or 6 numbers{bound}, "
+                          "[x, y, z, about x, about y, about z] in the base's body frame")
+    return array
+
+
+class BasePD(TorqueLaw):
+    """A PD controller of the reference body's pose and twist, acting as a wrench on the base.
+
+    With the base pose ``g = (R, p)`` (body to world) and twist ``eta = [v; w]`` (body frame),
+    the wrench ``[f; m]`` (N, N m; body frame of the base, about its origin) is, per component,
+    clipped to ``[-limit, limit]``::
+
+        f = -kp[:3] * R^T (p - p_target) - kd[:3] * (v - target_twist[:3])
+        m = -kp[3:] * log(R_target^T R)   - kd[3:] * (w - target_twist[3:])
+
+    (``*`` componentwise; ``log`` the rotation vector, |.| <= pi). Key it by the reference
+    body's name: ``simulate(..., torques={"thorax": BasePD(...)})``; several add up.
+
+    Parameters
+    ----------
+    kp : float or (6,)          N/m (position, body axes), N m/rad (attitude).
+    kd : float or (6,)          N s/m, N m s/rad.
+    target_pose : (4, 4)        world pose of the set point (default: the identity).
+    target_twist : (6,)         body-frame twist set point [m/s; rad/s] (default: zero).
+    limit : float or (6,)       saturation of each wrench component, N or N m (inf: none).
+
+    Like :class:`PD`, it has no state (no integral term, no rate limit).
+    """
+
+    def __init__(self, kp, kd, target_pose=None, target_twist=None, limit=math.inf):
+        self.kp, self.kd = _six(kp, "kp"), _six(kd, "kd")
+        self.target_pose = np.eye(4) if target_pose is None else \
+            as_rigid_transform(target_pose, "target_pose", ModelError)
+        self.target_twist = np.zeros(6) if target_twist is None else \
+            as_float_array(target_twist, (6,), "target_twist", ModelError)
+        self.limit = _six(limit, "limit", minimum=0.0)
 
 
 @dataclass(frozen=True, eq=False)
@@ -240,10 +325,28 @@ class UserTorque(TorqueLaw):
         return _describe_callable(self)
 
 
+class BeamLaw:
+    """Base class of the laws imposing one strain component along a whole geometrically exact
+    beam (:mod:`softloco.integrate.beam_laws`), keyed by the beam's name in ``motions``.
+
+    A subclass gives :meth:`joint_laws`: one :class:`TimeLaw` per strain joint, the imposed
+    strain deviation ``q = xi - xi_rest`` of the driven component at the joint's node.
+    """
+
+    def joint_laws(self, model, layout, field):
+        """``[(coordinate index in q, TimeLaw), ...]`` for the beam of ``layout`` (a
+        :class:`~softloco.bodies.BeamLayout` of ``model``); errors name ``field``."""
+        raise NotImplementedError
+
+    def describe(self):
+        """A JSON-serialisable description (kind and parameters), stored in result files."""
+        return {"law": type(self).__name__, **{k: _jsonable(v) for k, v in vars(self).items()}}
+
+
 def _jsonable(value):
     if isinstance(value, np.ndarray):
         return value.tolist()
-    if isinstance(value, TimeLaw | TorqueLaw):
+    if isinstance(value, TimeLaw | TorqueLaw | BeamLaw):
         return value.describe()
     return value
 
@@ -262,9 +365,13 @@ class LawTable(NamedTuple):
     motion_law : (nv,) int64     time law imposing each coordinate, -1 where torque-driven.
     torque_kind : (M,) int64     ``TORQUE_*`` code of each torque term.
     torque_dof : (M,) int64      coordinate the term acts on.
-    torque_param : (M, 2)        spring: stiffness, rest; damper: damping, 0; PD: kp, kd;
-                                 constant: torque, 0.
+    torque_param : (M, 3)        spring: stiffness, rest, 0; damper: damping, 0, 0; PD: kp, kd,
+                                 limit; constant: torque, 0, 0.
     torque_law : (M,) int64      time law of a PD target or a profile (-1 otherwise).
+    base_kp, base_kd : (B, 6)    gains of the B :class:`BasePD` controllers.
+    base_target : (B, 4, 4)      their target poses (world).
+    base_target_twist : (B, 6)   their target twists (base body frame).
+    base_limit : (B, 6)          their saturations of each wrench component.
     """
 
     law_kind: np.ndarray
@@ -276,6 +383,11 @@ class LawTable(NamedTuple):
     torque_dof: np.ndarray
     torque_param: np.ndarray
     torque_law: np.ndarray
+    base_kp: np.ndarray
+    base_kd: np.ndarray
+    base_target: np.ndarray
+    base_target_twist: np.ndarray
+    base_limit: np.ndarray
 
 
 class CompiledLaws(NamedTuple):
@@ -292,26 +404,34 @@ class CompiledLaws(NamedTuple):
     description: dict
 
 
-def _coordinates(model, key, field):
-    """Coordinates addressed by ``"joint"`` (all of them) or ``"joint[k]"`` (the k-th)."""
-    name, index = key, None
-    if isinstance(key, str) and key.endswith("]") and "[" in key:
-        name, _, rest = key.partition("[")
-        try:
-            index = int(rest[:-1])
-        except ValueError:
-            raise field_error(ModelError, field, key, "must be 'joint' or 'joint[k]'") from None
-    if not isinstance(name, str) or name not in model.joint_names:
-        raise field_error(ModelError, field, key,
-                          f"must name a joint with degrees of freedom, one of "
-                          f"{list(model.joint_names)} (optionally 'joint[k]')")
-    joint = model.joint_slice(name)
-    coordinates = list(range(joint.start, joint.stop))
-    if index is None:
-        return coordinates
-    if not 0 <= index < len(coordinates):
-        raise field_error(ModelError, field, key, f"coordinate index must be in [0, {len(coordinates)})")
-    return [coordinates[index]]
+def _coordinates(model, key, field, others=""):
+    """Coordinates addressed by a joint's name (all of them) or by ``"joint[k]"`` (its k-th).
+
+    A joint whose own name ends in brackets (a beam's strain joint ``"eel.strain[3]"``) is found
+    by its name first; ``"eel.strain[3][1]"`` is then its coordinate 1. ``others`` names the
+    other keys valid for ``field``, for the error message.
+    """
+    if isinstance(key, str) and key in model.joint_names:
+        block = model.joint_slice(key)
+        return list(range(block.start, block.stop))
+    name, _, index = key.rpartition("[") if isinstance(key, str) else ("", "", "")
+    if name in model.joint_names and index.endswith("]") and index[:-1].isdigit():
+        block = model.joint_slice(name)
+        if int(index[:-1]) < block.stop - block.start:
+            return [block.start + int(index[:-1])]
+        raise field_error(ModelError, field, key, f"joint {name!r} has coordinates 0 to "
+                          f"{block.stop - block.start - 1}")
+    raise field_error(ModelError, field, key,
+                      f"must name a joint with degrees of freedom, one of "
+                      f"{list(model.joint_names)}, or one of its coordinates 'joint[k]'{others}")
+
+
+def _beam_layout(model, key, field):
+    """The layout of the geometrically exact beam called ``key`` (a whole-beam law's key)."""
+    if key not in model.beams:
+        raise field_error(ModelError, field, key, f"a whole-beam law must be keyed by a "
+                          f"geometrically exact beam, one of {list(model.beams)}")
+    return model.beams[key]
 
 
 class _Builder:
@@ -320,6 +440,7 @@ class _Builder:
     def __init__(self):
         self.law_kind, self.law_param, self.starts, self.coefs = [], [], [], []
         self.python_laws, self.python_torques, self.terms = [], [], []
+        self.base_controllers = []
         self._index = {}
 
     def time_law(self, law, field):
@@ -348,21 +469,33 @@ class _Builder:
         if isinstance(law, TimeLaw):
             law = TorqueProfile(law)
         if isinstance(law, Spring):
-            self.terms.append((TORQUE_SPRING, dof, (law.stiffness, law.rest), -1))
+            self.terms.append((TORQUE_SPRING, dof, (law.stiffness, law.rest, 0.0), -1))
         elif isinstance(law, Damper):
-            self.terms.append((TORQUE_DAMPER, dof, (law.damping, 0.0), -1))
+            self.terms.append((TORQUE_DAMPER, dof, (law.damping, 0.0, 0.0), -1))
         elif isinstance(law, PD):
-            self.terms.append((TORQUE_PD, dof, (law.kp, law.kd), self.time_law(law.target, field)))
+            self.terms.append((TORQUE_PD, dof, (law.kp, law.kd, law.limit),
+                               self.time_law(law.target, field)))
         elif isinstance(law, TorqueProfile):
-            self.terms.append((TORQUE_PROFILE, dof, (0.0, 0.0), self.time_law(law.law, field)))
+            self.terms.append((TORQUE_PROFILE, dof, (0.0, 0.0, 0.0),
+                               self.time_law(law.law, field)))
         elif isinstance(law, UserTorque):
-            self.terms.append((TORQUE_PYTHON, dof, (0.0, 0.0), len(self.python_torques)))
+            self.terms.append((TORQUE_PYTHON, dof, (0.0, 0.0, 0.0), len(self.python_torques)))
             self.python_torques.append((dof, law))
+        elif isinstance(law, BasePD):
+            raise field_error(ModelError, field, law.describe(), "a BasePD acts on the base: "
+                              "key it by the reference body's name")
         else:
-            self.terms.append((TORQUE_CONSTANT, dof, (_finite(law, field), 0.0), -1))
+            self.terms.append((TORQUE_CONSTANT, dof, (_finite(law, field), 0.0, 0.0), -1))
+
+    def base_controller(self, law, field):
+        """Add the :class:`BasePD` ``law`` (anything else: an error naming ``field``)."""
+        if not isinstance(law, BasePD):
+            raise field_error(ModelError, field, law, "the reference body takes BasePD "
+                              "controllers only (it has no joint coordinates)")
+        self.base_controllers.append(law)
 
     def table(self, motion_law):
-        terms = self.terms
+        terms, base = self.terms, self.base_controllers
         return LawTable(
             np.array(self.law_kind, dtype=np.int64),
             np.array(self.law_param, dtype=float).reshape(-1, 5),
@@ -371,8 +504,13 @@ class _Builder:
             motion_law,
             np.array([t[0] for t in terms], dtype=np.int64),
             np.array([t[1] for t in terms], dtype=np.int64),
-            np.array([t[2] for t in terms], dtype=float).reshape(-1, 2),
+            np.array([t[2] for t in terms], dtype=float).reshape(-1, 3),
             np.array([t[3] for t in terms], dtype=np.int64),
+            np.array([c.kp for c in base]).reshape(-1, 6),
+            np.array([c.kd for c in base]).reshape(-1, 6),
+            np.array([c.target_pose for c in base]).reshape(-1, 4, 4),
+            np.array([c.target_twist for c in base]).reshape(-1, 6),
+            np.array([c.limit for c in base]).reshape(-1, 6),
         )
 
 
@@ -384,21 +522,66 @@ def _as_mapping(value, field):
     return value
 
 
+def _as_list(laws):
+    """A law or a list (tuple) of laws as a list."""
+    return list(laws) if isinstance(laws, list | tuple) else [laws]
+
+
+def _motion_laws(model, key, laws, field):
+    """``[(coordinate, TimeLaw), ...]`` of ``motions[key]``: a TimeLaw on a joint's coordinates,
+    or whole-beam laws (one, or a list: one per strain component) on a beam."""
+    if isinstance(laws, BeamLaw) or isinstance(laws, list | tuple):
+        layout = _beam_layout(model, key, "motions")
+        pairs = [pair for law in _as_list(laws) for pair in _beam_law(law, field).joint_laws(
+            model, layout, field)]
+        coordinates = [dof for dof, _ in pairs]
+        if len(set(coordinates)) < len(coordinates):
+            raise field_error(ModelError, field, [law.describe() for law in _as_list(laws)],
+                              "two whole-beam laws drive the same strain component")
+        return pairs
+    return [(dof, laws) for dof in _coordinates(
+        model, key, "motions", f", or a geometrically exact beam {list(model.beams)} with a "
+        f"whole-beam law")]
+
+
+def _beam_law(law, field):
+    if not isinstance(law, BeamLaw):
+        raise field_error(ModelError, field, law, "must be a whole-beam law (CurvatureWave, "
+                          "TabulatedStrainField) or a list of them")
+    return law
+
+
+def _joint_torques(builder, model, key, laws, imposed, field):
+    """Add the torque ``laws`` of ``torques[key]`` on the torque-driven coordinates of ``key``
+    (``imposed`` (nv,) marks the imposed ones)."""
+    for dof in _coordinates(model, key, "torques",
+                            f", or the reference body {model.body_names[0]!r} (BasePD)"):
+        if imposed[dof]:
+            raise field_error(ModelError, "torques", key,
+                              "the joint's motion is imposed; its torque is computed")
+        for law in laws:
+            builder.torque(law, dof, field)
+
+
 def compile_laws(model, motions=None, torques=None):
     """Compile ``motions`` and ``torques`` (dicts keyed by joint name or ``"joint[k]"``).
 
-    ``motions[key]`` is a TimeLaw imposing the coordinates of ``key`` (``bo = 1``);
+    ``motions[key]`` is a TimeLaw imposing the coordinates of ``key`` (``bo = 1``), or, keyed
+    by a geometrically exact beam's name, a whole-beam law (or a list of them);
     ``torques[key]`` a torque law, a TimeLaw (torque profile), a number, or a list of them
-    (summed), acting on torque-driven coordinates. Returns :class:`CompiledLaws`.
+    (summed), acting on torque-driven coordinates, and ``torques[base body name]`` a
+    :class:`BasePD` (or a list). Returns :class:`CompiledLaws`.
     """
     motions, torques = _as_mapping(motions, "motions"), _as_mapping(torques, "torques")
     builder = _Builder()
     motion_law = np.full(model.nv, -1, dtype=np.int64)
     description = {"motions": {}, "torques": {}}
     for key, law in motions.items():
-        for dof in _coordinates(model, key, "motions"):
-            motion_law[dof] = builder.time_law(law, f"motions[{key!r}]")
-        description["motions"][str(key)] = law.describe()
+        field = f"motions[{key!r}]"
+        for dof, coordinate_law in _motion_laws(model, key, law, field):
+            motion_law[dof] = builder.time_law(coordinate_law, field)
+        description["motions"][str(key)] = _jsonable(law) if not isinstance(law, list | tuple) \
+            else [_jsonable(item) for item in law]
     imposed = motion_law >= 0
     modal = imposed & ~model.joint_coordinates
     if modal.any():
@@ -409,17 +592,15 @@ def compile_laws(model, motions=None, torques=None):
         if imposed[start:start + dof].any() != imposed[start:start + dof].all():
             raise field_error(ModelError, "motions", list(motions),
                               f"joint {model.joint_name_of_body(j)!r} must be imposed as a whole")
+    base = model.body_names[0]
     for key, laws in torques.items():
-        laws = list(laws) if isinstance(laws, list | tuple) else [laws]
-        for dof in _coordinates(model, key, "torques"):
-            if imposed[dof]:
-                raise field_error(ModelError, "torques", key,
-                                  "the joint's motion is imposed; its torque is computed")
+        laws, field = _as_list(laws), f"torques[{key!r}]"
+        if key == base:
             for law in laws:
-                builder.torque(law, dof, f"torques[{key!r}]")
-        description["torques"][str(key)] = [
-            law.describe() if isinstance(law, TimeLaw | TorqueLaw) else law for law in laws
-        ]
+                builder.base_controller(law, field)
+        else:
+            _joint_torques(builder, model, key, laws, imposed, field)
+        description["torques"][str(key)] = [_jsonable(law) for law in laws]
     return CompiledLaws(builder.table(motion_law), imposed, tuple(builder.python_laws),
                         tuple(builder.python_torques), description)
 
@@ -524,7 +705,30 @@ def torque_law_values(table, values, q, dq, tau):
         elif kind == TORQUE_DAMPER:
             tau[dof] -= a * dq[dof]
         elif kind == TORQUE_PD:
-            k = table.torque_law[m]
-            tau[dof] -= a * (q[dof] - values[k, 0]) + b * (dq[dof] - values[k, 1])
+            k, limit = table.torque_law[m], table.torque_param[m, 2]
+            command = -a * (q[dof] - values[k, 0]) - b * (dq[dof] - values[k, 1])
+            tau[dof] += min(max(command, -limit), limit)
         elif kind == TORQUE_PROFILE:
             tau[dof] += values[table.torque_law[m], 0]
+
+
+@numba.njit(cache=True)
+def base_control_wrench(table, base_pose, base_twist, out):
+    """Add the wrench ``[f; m]`` (6,) of the :class:`BasePD` controllers of ``table`` at the
+    base pose (4, 4, body to world) and twist (6,, body frame) to ``out`` (6,): body frame of
+    the base, about its origin, N and N m."""
+    error, relative = np.empty(6), np.empty((3, 3))
+    for c in range(table.base_kp.shape[0]):
+        target = table.base_target[c]
+        for i in range(3):
+            error[i] = 0.0
+            for k in range(3):
+                error[i] += base_pose[k, i] * (base_pose[k, 3] - target[k, 3])
+                relative[i, k] = (target[0, i] * base_pose[0, k] + target[1, i] * base_pose[1, k]
+                                  + target[2, i] * base_pose[2, k])
+        error[3:] = log_so3(relative)
+        for i in range(6):
+            limit = table.base_limit[c, i]
+            command = (-table.base_kp[c, i] * error[i]
+                       - table.base_kd[c, i] * (base_twist[i] - table.base_target_twist[c, i]))
+            out[i] += min(max(command, -limit), limit)

@@ -41,6 +41,7 @@ from softloco.dynamics.kinematics import body_motion, system_invariants
 from softloco.errors import StateError, field_error
 from softloco.integrate.laws import (
     apply_motions,
+    base_control_wrench,
     evaluate_python_laws,
     time_law_values,
     torque_law_values,
@@ -214,6 +215,19 @@ def _loads(system, t, base_pose, base_twist, q, dq, tau):
 
 
 @numba.njit(cache=True, inline="always")
+def _with_base_control(system, base_pose, base_twist, wrench):
+    """The external wrenches ``wrench`` (nb, 6, or empty) with the wrench of the base
+    controllers (:class:`~softloco.integrate.laws.BasePD`) added to row 0, the base's (body
+    frame, about its origin)."""
+    if system.laws.base_kp.shape[0] == 0:
+        return wrench
+    if wrench.shape[0] == 0:
+        wrench = np.zeros((system.modal_index.shape[0], 6))
+    base_control_wrench(system.laws, base_pose, base_twist, wrench[0])
+    return wrench
+
+
+@numba.njit(cache=True, inline="always")
 def evaluate(system, t, base_pose, base_twist, q, dq):
     """All outputs of the mixed dynamics at one state, laws and loads applied.
 
@@ -223,6 +237,7 @@ def evaluate(system, t, base_pose, base_twist, q, dq):
     """
     q_eff, dq_eff, ddq_imposed, tau = joint_inputs(system, t, q, dq)
     wrench, added, modal = _loads(system, t, base_pose, base_twist, q_eff, dq_eff, tau)
+    wrench = _with_base_control(system, base_pose, base_twist, wrench)
     base_acc, ddq, tau_out, body_wrench, body_acc, poses = mixed_dynamics_kernel(
         *system.kernel, base_pose, base_twist, q_eff, dq_eff, system.imposed, ddq_imposed, tau,
         system.fixed_base, np.zeros(6), wrench, added, modal)
