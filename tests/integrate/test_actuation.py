@@ -2,11 +2,14 @@
 time-series files and compiled PD controllers on joints and on the base, each against a closed
 form computed here."""
 
+import functools
 import math
 
 import numba
 import numpy as np
 import pytest
+from scipy.linalg import expm
+from scipy.optimize import brentq
 
 import softloco
 from softloco.bodies import Beam, CircularSection, GeometricallyExact
@@ -169,9 +172,9 @@ def _fitted_oscillation(t, x):
 
 
 @numba.njit(cache=True)
-def _compiled_pd(t, q, dq, base_pose, base_twist):
-    """A user's own controller compiled with Numba: the PD of the pendulum test."""
-    return -4.0 * q[0] - 0.02 * dq[0]
+def _compiled_pd(t, q, dq, base_pose, base_twist, gain):
+    """A user's own controller compiled with Numba (docs/integration.md): a PD."""
+    return -gain * q[0] - 0.02 * dq[0]
 
 
 def test_pd_holds_a_pendulum_with_the_closed_loop_frequency_and_damping():
@@ -180,7 +183,7 @@ def test_pd_holds_a_pendulum_with_the_closed_loop_frequency_and_damping():
     second; the task asks for 1 %), for PD and for a user's controller compiled with Numba."""
     kp, kd = 4.0, 0.02
     omega0, zeta = np.sqrt(kp / J), kd / (2 * np.sqrt(kp * J))
-    for law in (PD(kp, kd, target=0.0), UserTorque(_compiled_pd)):
+    for law in (PD(kp, kd, target=0.0), UserTorque(functools.partial(_compiled_pd, gain=kp))):
         trajectory = softloco.simulate(pendulum(), released(0.1), 1.3, fixed_base=True,
                                        rtol=1e-10, atol=1e-12, samples=2601,
                                        torques={"link": law})
@@ -200,13 +203,91 @@ def test_saturated_pd_accelerates_at_the_limit():
     assert np.allclose(trajectory.joint_torque[:, 0], -limit, atol=1e-12)
 
 
+def linear_response(A, c, x0, times):
+    """Solution x(t) (nt, n) of x' = A x + c, x(0) = x0 (exponential of the augmented matrix)."""
+    n = len(x0)
+    augmented = np.zeros((n + 1, n + 1))
+    augmented[:n, :n], augmented[:n, n] = A, c
+    return np.array([(expm(augmented * t) @ np.append(x0, 1.0))[:n] for t in times])
+
+
+def pid_matrix(inertia, kp, kd, ki):
+    """x = (e, e', z = int e): inertia e'' = -kp e - kd e' - ki z (+ a constant load)."""
+    return np.array([[0.0, 1.0, 0.0], [-kp / inertia, -kd / inertia, -ki / inertia],
+                     [1.0, 0.0, 0.0]])
+
+
+def test_pid_integral_rejects_a_constant_torque_as_the_linear_closed_form():
+    """J th'' = -kp th - kd th' - ki int th + tau_d: the integral, a state of the run, brings
+    th back to 0 against the disturbance, along the exact solution of the linear system."""
+    kp, kd, ki, disturbance = 4.0, 0.2, 20.0, 0.05
+    trajectory = softloco.simulate(pendulum(), released(0.1), 1.5, fixed_base=True,
+                                   rtol=1e-11, atol=1e-13, samples=31,
+                                   torques={"link": [PD(kp, kd, ki=ki), disturbance]})
+    exact = linear_response(pid_matrix(J, kp, kd, ki), [0.0, disturbance / J, 0.0],
+                            [0.1, 0.0, 0.0], trajectory.time)
+    assert np.abs(trajectory.q[:, 0] - exact[:, 0]).max() < 1e-9
+    assert np.abs(trajectory.dq[:, 0] - exact[:, 1]).max() < 1e-8
+
+
+def test_saturated_pid_does_not_wind_up():
+    """Saturated at first (J th'' = -limit, the integral frozen), then linear from the exit
+    time t1 (kp th + kd th' = limit) with the integral still 0; a wound-up integral would add
+    1.2 times the limit at t1 and keep the torque saturated."""
+    kp, kd, ki, limit, q0 = 100.0, 4.0, 200.0, 0.5, 0.1
+    def saturated(t):
+        return q0 - limit * t**2 / (2 * J), -limit * t / J
+    t1 = brentq(lambda t: kp * saturated(t)[0] + kd * saturated(t)[1] - limit, 0.0, 1.0)
+    trajectory = softloco.simulate(pendulum(), released(q0), t1 + 0.2, fixed_base=True,
+                                   rtol=1e-11, atol=1e-13, samples=41,
+                                   torques={"link": PD(kp, kd, limit=limit, ki=ki)})
+    t = trajectory.time
+    before, after = t <= t1, t > t1
+    assert before.sum() >= 5 and after.sum() >= 30
+    assert np.abs(trajectory.q[before, 0] - saturated(t[before])[0]).max() < 1e-10
+    exact = linear_response(pid_matrix(J, kp, kd, ki), np.zeros(3), [*saturated(t1), 0.0],
+                            t[after] - t1)
+    assert np.all(np.abs(kp * exact[:, 0] + kd * exact[:, 1] + ki * exact[:, 2]) < limit)
+    assert np.abs(trajectory.q[after, 0] - exact[:, 0]).max() < 1e-8
+
+
+def test_rate_limited_pd_slews_at_its_rate():
+    """A saturated command (-limit) through the rate-limited lag: the torque, an actuator state
+    from 0, falls at the rate R while (limit - |tau|) / T > R, so J th'' = -R t and
+    th = th0 - R t^3 / (6 J)."""
+    rate, q0 = 5.0, 0.1
+    trajectory = softloco.simulate(
+        pendulum(), released(q0), 0.09, fixed_base=True, rtol=1e-11, atol=1e-13, samples=10,
+        torques={"link": PD(1000.0, 0.0, limit=0.5, rate_limit=rate, time_constant=1e-4)})
+    t = trajectory.time
+    assert np.abs(trajectory.joint_torque[:, 0] + rate * t).max() < 1e-10
+    assert np.abs(trajectory.q[:, 0] - (q0 - rate * t**3 / (6 * J))).max() < 1e-10
+
+
 MASS, INERTIA = 2.0, (0.03, 0.05, 0.02)
 
 
-def free_body():
-    b = softloco.ModelBuilder(gravity=(0.0, 0.0, 0.0))
+def free_body(gravity=0.0):
+    b = softloco.ModelBuilder(gravity=(0.0, 0.0, -gravity))
     b.add_base("hull", softloco.RigidInertia(MASS, rotational_inertia=np.diag(INERTIA)))
     return b.build()
+
+
+def test_base_pid_holds_the_altitude_against_gravity():
+    """m z'' = -kp z - kd z' - ki int z - m g (the attitude stays level: gravity acts at the
+    centre of mass): the base's integral states cancel gravity, along the closed form."""
+    kp, kd, ki, g = 200.0, 20.0, 400.0, 9.81
+    pose = np.eye(4)
+    pose[2, 3] = 0.05
+    trajectory = softloco.simulate(
+        free_body(gravity=g), softloco.State(pose, np.zeros(6), np.zeros(0), np.zeros(0)), 1.0,
+        rtol=1e-11, atol=1e-13, samples=21,
+        torques={"hull": BasePD([0, 0, kp, 0, 0, 0], [0, 0, kd, 0, 0, 0],
+                                ki=[0, 0, ki, 0, 0, 0])})
+    exact = linear_response(pid_matrix(MASS, kp, kd, ki), [0.0, -g, 0.0], [0.05, 0.0, 0.0],
+                            trajectory.time)
+    assert np.abs(trajectory.base_pose[:, 2, 3] - exact[:, 0]).max() < 1e-9
+    assert np.abs(trajectory.base_pose[:, :3, :3] - np.eye(3)).max() < 1e-12
 
 
 def test_base_pd_on_attitude_and_position_matches_the_linear_closed_form():
@@ -243,6 +324,21 @@ def test_base_pd_saturation_and_target():
     assert np.allclose(trajectory.base_acceleration[:, 0], 0.4 / MASS, atol=1e-12)
     assert np.allclose(trajectory.base_pose[:, 0, 3], 0.2 / MASS * trajectory.time**2,
                        atol=1e-12)
+
+
+def test_rate_limited_base_pd_slews_at_its_rate():
+    """The base force toward a target 1 m away ramps at R (N/s) through the lag: m x'' = R t."""
+    target = np.eye(4)
+    target[0, 3] = 1.0
+    rate = 2.0
+    trajectory = softloco.simulate(
+        free_body(), softloco.State(np.eye(4), np.zeros(6), np.zeros(0), np.zeros(0)), 0.15,
+        rtol=1e-11, atol=1e-13, samples=7,
+        torques={"hull": BasePD([100.0, 0, 0, 0, 0, 0], 0.0, target_pose=target, limit=0.4,
+                                rate_limit=rate, time_constant=1e-4)})
+    t = trajectory.time
+    assert np.abs(trajectory.base_pose[:, 0, 3] - rate * t**3 / (6 * MASS)).max() < 1e-11
+    assert np.abs(trajectory.base_acceleration[:, 0] - rate * t / MASS).max() < 1e-9
 
 
 def _csv(tmp_path, text):
@@ -297,6 +393,11 @@ def test_actuation_errors_name_the_field_and_the_value(motions, torques, fragmen
 
 @pytest.mark.parametrize("make, fragment", [
     (lambda: PD(1.0, 0.1, limit=-1.0), "limit = -1.0"),
+    (lambda: PD(1.0, 0.1, ki=math.nan), "ki = nan"),
+    (lambda: BasePD(1.0, 0.0, ki=[1.0]), "ki = [1.0]"),
+    (lambda: PD(1.0, 0.1, rate_limit=0.0), "rate_limit = 0.0"),
+    (lambda: PD(1.0, 0.1, rate_limit=1.0, time_constant=0.0), "time_constant = 0.0"),
+    (lambda: BasePD(1.0, 0.0, rate_limit=-1.0), "rate_limit = -1.0"),
     (lambda: BasePD([1.0, 2.0], 0.0), "kp = [1.0, 2.0]"),
     (lambda: BasePD(1.0, 0.0, limit=0.0), "limit = 0.0"),
     (lambda: BasePD(1.0, 0.0, target_pose=np.zeros((4, 4))), "target_pose"),

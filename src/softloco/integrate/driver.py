@@ -50,6 +50,7 @@ from softloco.integrate.carry import (
 from softloco.integrate.system import (
     Q_START,
     chart_pose,
+    controller_start,
     derivative,
     energies,
     evaluate,
@@ -131,7 +132,7 @@ def new_records(ns, nb, nq, nv):
 def _sample(system, anchor, value, index, samples, records):
     """Write the state ``value`` (n,) (chart of ``anchor``) as sample ``index`` and record the
     dynamics' outputs and invariants there."""
-    nq = system.nq
+    nq, zs = system.nq, controller_start(system)
     pose = chart_pose(anchor, value[0:6])
     samples.pose[index] = pose
     samples.y[index] = value
@@ -139,7 +140,7 @@ def _sample(system, anchor, value, index, samples, records):
     twist = value[6:12]
     q_eff, dq_eff, base_acc, ddq, tau, body_wrench, _, _ = evaluate(
         system, samples.times[index], pose, twist, value[Q_START:Q_START + nq],
-        value[Q_START + nq:])
+        value[Q_START + nq:zs], value[zs:], np.empty(system.nc))
     momentum, kinetic, potential, elastic = energies(system, pose, twist, q_eff,
                                                      dq_eff)
     records.base_acceleration[index] = base_acc
@@ -200,11 +201,12 @@ def _initial_step(system, settings, t, anchor, y, f, counters):
 def _start(system, settings, carry, samples, records):
     """Impose the laws on the initial state, evaluate f, set the energy limit and the first
     step, compute Radau's first Jacobian, write the samples at the start time."""
-    t, nq = carry.scalars[S_TIME], system.nq
+    t, nq, zs = carry.scalars[S_TIME], system.nq, controller_start(system)
     y = carry.y
-    q, dq, _, _ = joint_inputs(system, t, y[Q_START:Q_START + nq], y[Q_START + nq:])
+    q, dq, _, _ = joint_inputs(system, t, y[Q_START:Q_START + nq], y[Q_START + nq:zs], y[zs:],
+                               np.empty(system.nc))
     y[Q_START:Q_START + nq] = q
-    y[Q_START + nq:] = dq
+    y[Q_START + nq:zs] = dq
     _, kinetic, potential, elastic = energies(system, carry.anchor, y[6:12], q, dq)
     carry.scalars[S_MAX_ENERGY] = settings.max_energy
     if math.isnan(settings.max_energy):
@@ -374,7 +376,8 @@ def _check_state(system, settings, carry):
     limit = carry.scalars[S_MAX_ENERGY]
     if math.isfinite(limit):
         _, kinetic, potential, elastic = energies(system, carry.anchor, y[6:12],
-                                                  y[Q_START:Q_START + nq], y[Q_START + nq:])
+                                                  y[Q_START:Q_START + nq],
+                                                  y[Q_START + nq:controller_start(system)])
         energy = kinetic + potential + elastic
         if not abs(energy) <= limit:
             _diverge(carry, STATUS_ENERGY, -1, energy)

@@ -217,34 +217,56 @@ def _limit(value, field):
 
 @dataclass(frozen=True, eq=False)
 class PD(TorqueLaw):
-    """``tau = clip(-kp (q - r(t)) - kd (dq - r_dot(t)), -limit, limit)`` tracking ``target``.
+    """A PD (PID with ``ki``) controller of one coordinate tracking ``target``::
+
+        e = q - r(t),   u = -kp e - kd (dq - r_dot(t)) - ki z,   c = clip(u, -limit, limit)
+
+    and ``tau = c``, with ``z = int e dt`` (from z = 0 at t = 0) when ``ki != 0``: a controller
+    state integrated with the system (appended to the state vector after dq). Anti-windup by
+    conditional integration: z stops integrating while u is saturated and e would deepen the
+    saturation.
+
+    With a ``rate_limit``, the torque is an actuator state instead (from tau = 0 at t = 0), a
+    first-order lag of time constant ``time_constant`` whose slew rate is limited::
+
+        d tau/dt = clip((c - tau) / time_constant, -rate_limit, rate_limit)
+
+    (a pure rate limiter is the limit ``time_constant -> 0``, which is stiff).
 
     Parameters
     ----------
-    kp : float        N m/rad (or N/m; 1/m-strain units: N m^2 for a beam curvature).
+    kp : float        N m/rad (or N/m; N m^2 for a beam curvature in 1/m).
     kd : float        N m s/rad (or N s/m).
     target : TimeLaw or float   the set point r(t), rad or m (a number: constant).
     limit : float     saturation of the torque, N m or N (> 0; inf, the default: none).
-
-    A PD has no state: no integral term and no rate limit (both would need controller states
-    integrated with the system, which the state vector does not carry; docs/integration.md).
+    ki : float        N m/(rad s) (or N/(m s)); 0 (the default): no integral term, no state.
+    rate_limit : float     N m/s (or N/s), > 0; inf (the default): no actuator state.
+    time_constant : float  s, > 0: the actuator's lag when ``rate_limit`` is finite.
     """
 
     kp: float
     kd: float
     target: Any = 0.0
     limit: float = math.inf
+    ki: float = 0.0
+    rate_limit: float = math.inf
+    time_constant: float = 1e-3
 
     def __post_init__(self):
         object.__setattr__(self, "kp", _finite(self.kp, "kp"))
         object.__setattr__(self, "kd", _finite(self.kd, "kd"))
+        object.__setattr__(self, "ki", _finite(self.ki, "ki"))
         object.__setattr__(self, "limit", _limit(self.limit, "limit"))
+        object.__setattr__(self, "rate_limit", _limit(self.rate_limit, "rate_limit"))
+        object.__setattr__(self, "time_constant", as_number(self.time_constant,
+                                                            "time_constant", ModelError, 0.0))
         if not isinstance(self.target, TimeLaw):
             object.__setattr__(self, "target", Constant(_finite(self.target, "target")))
 
     def describe(self):
-        return {"law": "PD", "kp": self.kp, "kd": self.kd, "target": self.target.describe(),
-                "limit": self.limit}
+        return {"law": "PD", "kp": self.kp, "kd": self.kd, "ki": self.ki,
+                "target": self.target.describe(), "limit": self.limit,
+                "rate_limit": self.rate_limit, "time_constant": self.time_constant}
 
 
 def _six(value, field, minimum=None):
@@ -264,14 +286,17 @@ class BasePD(TorqueLaw):
     """A PD controller of the reference body's pose and twist, acting as a wrench on the base.
 
     With the base pose ``g = (R, p)`` (body to world) and twist ``eta = [v; w]`` (body frame),
-    the wrench ``[f; m]`` (N, N m; body frame of the base, about its origin) is, per component,
-    clipped to ``[-limit, limit]``::
+    the error ``e = [R^T (p - p_target); log(R_target^T R)]`` (m, rad; body axes, ``log`` the
+    rotation vector, |.| <= pi) gives the wrench ``[f; m]`` (N, N m; body frame of the base,
+    about its origin), each component clipped to ``[-limit, limit]``::
 
-        f = -kp[:3] * R^T (p - p_target) - kd[:3] * (v - target_twist[:3])
-        m = -kp[3:] * log(R_target^T R)   - kd[3:] * (w - target_twist[3:])
+        [f; m] = clip(-kp * e - kd * (eta - target_twist) - ki * z, -limit, limit)
 
-    (``*`` componentwise; ``log`` the rotation vector, |.| <= pi). Key it by the reference
-    body's name: ``simulate(..., torques={"thorax": BasePD(...)})``; several add up.
+    (``*`` componentwise), with ``z = int e dt`` (6 controller states, from 0 at t = 0, with the
+    conditional integration of :class:`PD`) when ``ki`` is given, and, with a ``rate_limit``,
+    the wrench an actuator state following that command through the rate-limited lag of
+    :class:`PD` (6 more states, from 0). Key it by the reference body's name:
+    ``simulate(..., torques={"thorax": BasePD(...)})``; several add up.
 
     Parameters
     ----------
@@ -280,12 +305,17 @@ class BasePD(TorqueLaw):
     target_pose : (4, 4)        world pose of the set point (default: the identity).
     target_twist : (6,)         body-frame twist set point [m/s; rad/s] (default: zero).
     limit : float or (6,)       saturation of each wrench component, N or N m (inf: none).
-
-    Like :class:`PD`, it has no state (no integral term, no rate limit).
+    ki : float or (6,)          N/(m s), N m/(rad s); None (the default): no integral, no state.
+    rate_limit : float or (6,)  N/s, N m/s (> 0); None (the default): no actuator states.
+    time_constant : float       s, > 0: the actuators' lag when ``rate_limit`` is given.
     """
 
-    def __init__(self, kp, kd, target_pose=None, target_twist=None, limit=math.inf):
+    def __init__(self, kp, kd, target_pose=None, target_twist=None, limit=math.inf, ki=None,
+                 rate_limit=None, time_constant=1e-3):
         self.kp, self.kd = _six(kp, "kp"), _six(kd, "kd")
+        self.ki = None if ki is None else _six(ki, "ki")
+        self.rate_limit = None if rate_limit is None else _six(rate_limit, "rate_limit", 0.0)
+        self.time_constant = as_number(time_constant, "time_constant", ModelError, 0.0)
         self.target_pose = np.eye(4) if target_pose is None else \
             as_rigid_transform(target_pose, "target_pose", ModelError)
         self.target_twist = np.zeros(6) if target_twist is None else \
@@ -365,13 +395,18 @@ class LawTable(NamedTuple):
     motion_law : (nv,) int64     time law imposing each coordinate, -1 where torque-driven.
     torque_kind : (M,) int64     ``TORQUE_*`` code of each torque term.
     torque_dof : (M,) int64      coordinate the term acts on.
-    torque_param : (M, 3)        spring: stiffness, rest, 0; damper: damping, 0, 0; PD: kp, kd,
-                                 limit; constant: torque, 0, 0.
+    torque_param : (M, 6)        spring: stiffness, rest; damper: damping; PD: kp, kd, limit, ki,
+                                 time constant, rate limit; constant: torque (unused entries 0).
     torque_law : (M,) int64      time law of a PD target or a profile (-1 otherwise).
-    base_kp, base_kd : (B, 6)    gains of the B :class:`BasePD` controllers.
+    torque_state : (M, 2) int64  indices in the controller states z of a PD's integral and of
+                                 its actuator torque (-1: none).
+    base_kp, base_kd, base_ki : (B, 6)   gains of the B :class:`BasePD` controllers.
     base_target : (B, 4, 4)      their target poses (world).
     base_target_twist : (B, 6)   their target twists (base body frame).
-    base_limit : (B, 6)          their saturations of each wrench component.
+    base_limit, base_rate : (B, 6)   their saturations and rate limits of each wrench component.
+    base_time_constant : (B,)    their actuators' lags, s.
+    base_state : (B, 2) int64    indices in z of the first of their 6 integrals and of their 6
+                                 actuator wrench components (-1: none).
     """
 
     law_kind: np.ndarray
@@ -383,18 +418,25 @@ class LawTable(NamedTuple):
     torque_dof: np.ndarray
     torque_param: np.ndarray
     torque_law: np.ndarray
+    torque_state: np.ndarray
     base_kp: np.ndarray
     base_kd: np.ndarray
+    base_ki: np.ndarray
     base_target: np.ndarray
     base_target_twist: np.ndarray
     base_limit: np.ndarray
+    base_rate: np.ndarray
+    base_time_constant: np.ndarray
+    base_state: np.ndarray
 
 
 class CompiledLaws(NamedTuple):
     """What :func:`compile_laws` returns: the arrays, the Python callables and a description.
 
     ``python_laws`` lists the :class:`UserMotion` laws in the order of their ``LAW_PYTHON``
-    index; ``python_torques`` the ``(coordinate, UserTorque)`` pairs.
+    index; ``python_torques`` the ``(coordinate, UserTorque)`` pairs; ``controller_states`` is
+    the number of controller states (PID integrals, rate-limited actuators), appended to the
+    state vector.
     """
 
     table: LawTable
@@ -402,6 +444,7 @@ class CompiledLaws(NamedTuple):
     python_laws: tuple
     python_torques: tuple
     description: dict
+    controller_states: int
 
 
 def _coordinates(model, key, field, others=""):
@@ -440,7 +483,7 @@ class _Builder:
     def __init__(self):
         self.law_kind, self.law_param, self.starts, self.coefs = [], [], [], []
         self.python_laws, self.python_torques, self.terms = [], [], []
-        self.base_controllers = []
+        self.base_controllers, self.states = [], 0
         self._index = {}
 
     def time_law(self, law, field):
@@ -468,31 +511,44 @@ class _Builder:
     def torque(self, law, dof, field):
         if isinstance(law, TimeLaw):
             law = TorqueProfile(law)
+        stateless = (-1, -1)
         if isinstance(law, Spring):
-            self.terms.append((TORQUE_SPRING, dof, (law.stiffness, law.rest, 0.0), -1))
+            self.terms.append((TORQUE_SPRING, dof, (law.stiffness, law.rest), -1, stateless))
         elif isinstance(law, Damper):
-            self.terms.append((TORQUE_DAMPER, dof, (law.damping, 0.0, 0.0), -1))
+            self.terms.append((TORQUE_DAMPER, dof, (law.damping,), -1, stateless))
         elif isinstance(law, PD):
-            self.terms.append((TORQUE_PD, dof, (law.kp, law.kd, law.limit),
-                               self.time_law(law.target, field)))
+            self.terms.append((TORQUE_PD, dof, (law.kp, law.kd, law.limit, law.ki,
+                                                law.time_constant, law.rate_limit),
+                               self.time_law(law.target, field),
+                               (self.controller_states(1, law.ki != 0.0),
+                                self.controller_states(1, law.rate_limit < math.inf))))
         elif isinstance(law, TorqueProfile):
-            self.terms.append((TORQUE_PROFILE, dof, (0.0, 0.0, 0.0),
-                               self.time_law(law.law, field)))
+            self.terms.append((TORQUE_PROFILE, dof, (), self.time_law(law.law, field),
+                               stateless))
         elif isinstance(law, UserTorque):
-            self.terms.append((TORQUE_PYTHON, dof, (0.0, 0.0, 0.0), len(self.python_torques)))
+            self.terms.append((TORQUE_PYTHON, dof, (), len(self.python_torques), stateless))
             self.python_torques.append((dof, law))
         elif isinstance(law, BasePD):
             raise field_error(ModelError, field, law.describe(), "a BasePD acts on the base: "
                               "key it by the reference body's name")
         else:
-            self.terms.append((TORQUE_CONSTANT, dof, (_finite(law, field), 0.0, 0.0), -1))
+            self.terms.append((TORQUE_CONSTANT, dof, (_finite(law, field),), -1, stateless))
+
+    def controller_states(self, count, needed=True):
+        """Reserve ``count`` controller states if ``needed``; the index of the first, or -1."""
+        if not needed:
+            return -1
+        self.states += count
+        return self.states - count
 
     def base_controller(self, law, field):
         """Add the :class:`BasePD` ``law`` (anything else: an error naming ``field``)."""
         if not isinstance(law, BasePD):
             raise field_error(ModelError, field, law, "the reference body takes BasePD "
                               "controllers only (it has no joint coordinates)")
-        self.base_controllers.append(law)
+        states = (self.controller_states(6, law.ki is not None),
+                  self.controller_states(6, law.rate_limit is not None))
+        self.base_controllers.append((law, states))
 
     def table(self, motion_law):
         terms, base = self.terms, self.base_controllers
@@ -504,13 +560,20 @@ class _Builder:
             motion_law,
             np.array([t[0] for t in terms], dtype=np.int64),
             np.array([t[1] for t in terms], dtype=np.int64),
-            np.array([t[2] for t in terms], dtype=float).reshape(-1, 3),
+            np.array([(*t[2], *(0.0,) * (6 - len(t[2]))) for t in terms],
+                     dtype=float).reshape(-1, 6),
             np.array([t[3] for t in terms], dtype=np.int64),
-            np.array([c.kp for c in base]).reshape(-1, 6),
-            np.array([c.kd for c in base]).reshape(-1, 6),
-            np.array([c.target_pose for c in base]).reshape(-1, 4, 4),
-            np.array([c.target_twist for c in base]).reshape(-1, 6),
-            np.array([c.limit for c in base]).reshape(-1, 6),
+            np.array([t[4] for t in terms], dtype=np.int64).reshape(-1, 2),
+            np.array([c.kp for c, _ in base]).reshape(-1, 6),
+            np.array([c.kd for c, _ in base]).reshape(-1, 6),
+            np.array([np.zeros(6) if c.ki is None else c.ki for c, _ in base]).reshape(-1, 6),
+            np.array([c.target_pose for c, _ in base]).reshape(-1, 4, 4),
+            np.array([c.target_twist for c, _ in base]).reshape(-1, 6),
+            np.array([c.limit for c, _ in base]).reshape(-1, 6),
+            np.array([np.full(6, math.inf) if c.rate_limit is None else c.rate_limit
+                      for c, _ in base]).reshape(-1, 6),
+            np.array([c.time_constant for c, _ in base], dtype=float),
+            np.array([states for _, states in base], dtype=np.int64).reshape(-1, 2),
         )
 
 
@@ -602,7 +665,7 @@ def compile_laws(model, motions=None, torques=None):
             _joint_torques(builder, model, key, laws, imposed, field)
         description["torques"][str(key)] = [_jsonable(law) for law in laws]
     return CompiledLaws(builder.table(motion_law), imposed, tuple(builder.python_laws),
-                        tuple(builder.python_torques), description)
+                        tuple(builder.python_torques), description, builder.states)
 
 
 def evaluate_python_laws(laws, t):
@@ -692,9 +755,41 @@ def apply_motions(table, values, q, dq, ddq_imposed):
             ddq_imposed[dof] = 0.0
 
 
+@numba.njit(cache=True, inline="always")
+def _saturated(command, error, ki, limit):
+    """``clip(command, -limit, limit)`` and the rate of the integral of ``error`` behind its
+    ``-ki z`` term: ``error``, or 0 while the command is saturated and integrating would
+    deepen the saturation (conditional integration, the anti-windup of :class:`PD`)."""
+    deepening = (command > limit and ki * error < 0.0) or (command < -limit and ki * error > 0.0)
+    return min(max(command, -limit), limit), 0.0 if deepening else error
+
+
+@numba.njit(cache=True, inline="always")
+def _controller_output(command, error, gains, states, z, z_rate):
+    """The output of one PD channel and the rates of its states.
+
+    ``command`` is ``-kp e - kd e_dot``; ``gains`` = (ki, limit, time constant, rate limit);
+    ``states`` = (integral slot, actuator slot) in ``z`` (-1: none). Returns the saturated
+    command, or the actuator state that follows it (:class:`PD`).
+    """
+    ki, limit, time_constant, rate_limit = gains
+    integral, actuator = states
+    if integral >= 0:
+        command -= ki * z[integral]
+    output, rate = _saturated(command, error, ki, limit)
+    if integral >= 0:
+        z_rate[integral] = rate
+    if actuator >= 0:
+        slew = (output - z[actuator]) / time_constant
+        z_rate[actuator] = min(max(slew, -rate_limit), rate_limit)
+        output = z[actuator]
+    return output
+
+
 @numba.njit(cache=True)
-def torque_law_values(table, values, q, dq, tau):
-    """Add the compiled torque laws at the state ``q, dq`` (nv,) to ``tau`` (nv,)."""
+def torque_law_values(table, values, q, dq, z, tau, z_rate):
+    """Add the compiled torque laws at the state ``q, dq`` (nv,) and controller states ``z``
+    to ``tau`` (nv,); write the rates of the PID integrals into ``z_rate``."""
     for m in range(table.torque_kind.shape[0]):
         kind, dof = table.torque_kind[m], table.torque_dof[m]
         a, b = table.torque_param[m, 0], table.torque_param[m, 1]
@@ -705,21 +800,26 @@ def torque_law_values(table, values, q, dq, tau):
         elif kind == TORQUE_DAMPER:
             tau[dof] -= a * dq[dof]
         elif kind == TORQUE_PD:
-            k, limit = table.torque_law[m], table.torque_param[m, 2]
-            command = -a * (q[dof] - values[k, 0]) - b * (dq[dof] - values[k, 1])
-            tau[dof] += min(max(command, -limit), limit)
+            k, param = table.torque_law[m], table.torque_param[m]
+            error = q[dof] - values[k, 0]
+            tau[dof] += _controller_output(
+                -a * error - b * (dq[dof] - values[k, 1]), error,
+                (param[3], param[2], param[4], param[5]),
+                (table.torque_state[m, 0], table.torque_state[m, 1]), z, z_rate)
         elif kind == TORQUE_PROFILE:
             tau[dof] += values[table.torque_law[m], 0]
 
 
 @numba.njit(cache=True)
-def base_control_wrench(table, base_pose, base_twist, out):
+def base_control_wrench(table, base_pose, base_twist, z, out, z_rate):
     """Add the wrench ``[f; m]`` (6,) of the :class:`BasePD` controllers of ``table`` at the
-    base pose (4, 4, body to world) and twist (6,, body frame) to ``out`` (6,): body frame of
-    the base, about its origin, N and N m."""
+    base pose (4, 4, body to world), twist (6,, body frame) and controller states ``z`` to
+    ``out`` (6,): body frame of the base, about its origin, N and N m. Writes the rates of
+    their integrals into ``z_rate``."""
     error, relative = np.empty(6), np.empty((3, 3))
     for c in range(table.base_kp.shape[0]):
-        target = table.base_target[c]
+        target, integral, actuator = table.base_target[c], table.base_state[c, 0], \
+            table.base_state[c, 1]
         for i in range(3):
             error[i] = 0.0
             for k in range(3):
@@ -728,7 +828,10 @@ def base_control_wrench(table, base_pose, base_twist, out):
                                   + target[2, i] * base_pose[2, k])
         error[3:] = log_so3(relative)
         for i in range(6):
-            limit = table.base_limit[c, i]
-            command = (-table.base_kp[c, i] * error[i]
-                       - table.base_kd[c, i] * (base_twist[i] - table.base_target_twist[c, i]))
-            out[i] += min(max(command, -limit), limit)
+            out[i] += _controller_output(
+                -table.base_kp[c, i] * error[i]
+                - table.base_kd[c, i] * (base_twist[i] - table.base_target_twist[c, i]),
+                error[i], (table.base_ki[c, i], table.base_limit[c, i],
+                           table.base_time_constant[c], table.base_rate[c, i]),
+                (integral + i if integral >= 0 else -1, actuator + i if actuator >= 0 else -1),
+                z, z_rate)

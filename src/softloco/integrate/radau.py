@@ -58,7 +58,7 @@ def jacobian(system, t, anchor, y, f, rtol, atol, jac, counters):
     perturbed = y.copy()
     fp = np.empty(n)
     for col in range(n):
-        if col >= Q_START and system.imposed[(col - Q_START) % nq]:
+        if Q_START <= col < Q_START + 2 * nq and system.imposed[(col - Q_START) % nq]:
             continue   # imposed coordinates: the right-hand side does not depend on them
         delta = _SQRT_EPS * max(abs(y[col]), atol[col] / rtol)
         perturbed[col] = y[col] + delta

@@ -108,7 +108,7 @@ def _atol(atol, n):
     if array is None or not np.all(array > 0) or not np.all(np.isfinite(array)):
         raise field_error(StateError, "atol", atol,
                           f"must be a positive number or an array of shape ({n},) (the state "
-                          f"vector: theta, base_twist, q, dq)")
+                          f"vector: theta, base_twist, q, dq, then any controller states)")
     return array
 
 
@@ -139,13 +139,16 @@ def _settings(model, system, duration, method, rtol, atol, dt, adaptive, max_ste
 
 
 def _component_name(model, index):
-    """Name of state component ``index``: theta[k], base_twist[k], q[coord] or dq[coord]."""
+    """Name of state component ``index``: theta[k], base_twist[k], q[coord], dq[coord] or a
+    controller state (a PID integral)."""
     names = coordinate_names(model)
     if index < 6:
         return f"base pose chart theta[{index}]"
     if index < 12:
         return f"base_twist[{index - 6}]"
     k = index - Q_START
+    if k >= model.nq + model.nv:
+        return f"controller state {k - model.nq - model.nv} (a PID integral)"
     return f"q[{names[k]}]" if k < model.nq else f"dq[{names[k - model.nq]}]"
 
 
@@ -416,7 +419,7 @@ def simulate(model, initial_state, duration, *, method="dop853", rtol=1e-6, atol
                        new_point_motion(points), new_point_scratch(points.body.shape[0]),
                        compiled.table, compiled.imposed, bool(fixed_base),
                        len(compiled.python_laws), bool(python_loads or compiled.python_torques),
-                       model.nq, model.nv)
+                       model.nq, model.nv, compiled.controller_states)
     settings = _settings(model, system, duration, method, rtol, atol, dt, adaptive, max_step,
                          min_step, max_energy, max_strain)
     if checkpoint_every is not None and output is None:
@@ -444,7 +447,7 @@ def _load_initial_state(run, state):
     carry.anchor[:] = state.base_pose
     carry.y[6:12] = state.base_twist
     carry.y[Q_START:Q_START + nq] = state.q
-    carry.y[Q_START + nq:] = state.dq
+    carry.y[Q_START + nq:Q_START + nq + run.model.nv] = state.dq
 
 
 def _restore(run, output):

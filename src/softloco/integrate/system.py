@@ -10,6 +10,9 @@ block                   size     meaning
 ``q``                   nq       joint coordinates (the modal coordinates of floating-frame
                                  bodies are blocks of q, so they need no block of their own)
 ``dq``                  nv       joint velocities
+``z``                   nc       controller states: the integrals of the PID terms
+                                 (:class:`~softloco.integrate.laws.PD` with ``ki``,
+                                 :class:`~softloco.integrate.laws.BasePD` with ``ki``)
 ======================  =======  ==========================================================
 
 The chart's ``anchor`` (4, 4) is the base pose at the start of the current step; ``theta`` is
@@ -72,6 +75,7 @@ class RunSystem(NamedTuple):
     python_laws : int       number of :class:`UserMotion` laws (evaluated in Python).
     python_forces : bool    True if loads or :class:`UserTorque` laws must be called.
     nq, nv : int            joint coordinate and velocity counts.
+    nc : int                controller state count (the last block of the state vector).
     """
 
     kernel: tuple
@@ -89,10 +93,17 @@ class RunSystem(NamedTuple):
     python_forces: bool
     nq: int
     nv: int
+    nc: int
 
 
 def state_size(system):
     """Length n of the state vector of ``system``."""
+    return Q_START + system.nq + system.nv + system.nc
+
+
+@numba.njit(cache=True, inline="always")
+def controller_start(system):
+    """Offset of the controller states z in the state vector."""
     return Q_START + system.nq + system.nv
 
 
@@ -164,8 +175,10 @@ def _call_python_forces(t, poses, twists, base_pose, base_twist, q, dq):
 
 
 @numba.njit(cache=True)
-def joint_inputs(system, t, q, dq):
-    """Joint state with imposed coordinates from their laws, imposed accelerations, torques."""
+def joint_inputs(system, t, q, dq, z, z_rate):
+    """Joint state with imposed coordinates from their laws, imposed accelerations, torques at
+    the controller states ``z`` (nc,); writes the rates of the joints' PID integrals into
+    ``z_rate`` (nc,)."""
     laws = system.laws
     python_values = _call_python_motions(t) if system.python_laws > 0 else np.empty((0, 3))
     values = np.empty((laws.law_kind.shape[0], 3))
@@ -174,7 +187,7 @@ def joint_inputs(system, t, q, dq):
     ddq_imposed = np.empty(system.nv)
     apply_motions(laws, values, q_eff, dq_eff, ddq_imposed)
     tau = np.zeros(system.nv)
-    torque_law_values(laws, values, q_eff, dq_eff, tau)
+    torque_law_values(laws, values, q_eff, dq_eff, z, tau, z_rate)
     return q_eff, dq_eff, ddq_imposed, tau
 
 
@@ -215,29 +228,30 @@ def _loads(system, t, base_pose, base_twist, q, dq, tau):
 
 
 @numba.njit(cache=True, inline="always")
-def _with_base_control(system, base_pose, base_twist, wrench):
+def _with_base_control(system, base_pose, base_twist, z, z_rate, wrench):
     """The external wrenches ``wrench`` (nb, 6, or empty) with the wrench of the base
     controllers (:class:`~softloco.integrate.laws.BasePD`) added to row 0, the base's (body
-    frame, about its origin)."""
+    frame, about its origin); writes the rates of their integrals into ``z_rate``."""
     if system.laws.base_kp.shape[0] == 0:
         return wrench
     if wrench.shape[0] == 0:
         wrench = np.zeros((system.modal_index.shape[0], 6))
-    base_control_wrench(system.laws, base_pose, base_twist, wrench[0])
+    base_control_wrench(system.laws, base_pose, base_twist, z, wrench[0], z_rate)
     return wrench
 
 
 @numba.njit(cache=True, inline="always")
-def evaluate(system, t, base_pose, base_twist, q, dq):
-    """All outputs of the mixed dynamics at one state, laws and loads applied.
+def evaluate(system, t, base_pose, base_twist, q, dq, z, z_rate):
+    """All outputs of the mixed dynamics at one state, laws and loads applied; the rates of
+    the controller states ``z`` (nc,) are written into ``z_rate`` (nc,).
 
     Returns ``q, dq`` (imposed coordinates from their laws) and the outputs of
     :func:`~softloco.dynamics.kernels.mixed_dynamics_kernel`: base acceleration (6,), ddq (nv,),
     actuation torques (nv,), interbody wrenches (nb, 6), body accelerations (nb, 6), poses.
     """
-    q_eff, dq_eff, ddq_imposed, tau = joint_inputs(system, t, q, dq)
+    q_eff, dq_eff, ddq_imposed, tau = joint_inputs(system, t, q, dq, z, z_rate)
     wrench, added, modal = _loads(system, t, base_pose, base_twist, q_eff, dq_eff, tau)
-    wrench = _with_base_control(system, base_pose, base_twist, wrench)
+    wrench = _with_base_control(system, base_pose, base_twist, z, z_rate, wrench)
     base_acc, ddq, tau_out, body_wrench, body_acc, poses = mixed_dynamics_kernel(
         *system.kernel, base_pose, base_twist, q_eff, dq_eff, system.imposed, ddq_imposed, tau,
         system.fixed_base, np.zeros(6), wrench, added, modal)
@@ -255,15 +269,15 @@ def chart_pose(anchor, theta):
 @numba.njit(cache=True)
 def derivative(system, t, anchor, y, out):
     """Write dy/dt (n,) at time t (s) of the state y (n,) in the chart of ``anchor`` into out."""
-    nq = system.nq
+    nq, zs = system.nq, controller_start(system)
     theta, twist = y[0:6], y[6:12]
     pose = chart_pose(anchor, theta)
     q_eff, dq_eff, base_acc, ddq, _, _, _, _ = evaluate(
-        system, t, pose, twist, y[Q_START:Q_START + nq], y[Q_START + nq:])
+        system, t, pose, twist, y[Q_START:Q_START + nq], y[Q_START + nq:zs], y[zs:], out[zs:])
     out[0:6] = tangent_se3_inv(theta) @ twist
     out[6:12] = base_acc
     out[Q_START:Q_START + nq] = dq_eff
-    out[Q_START + nq:] = ddq
+    out[Q_START + nq:zs] = ddq
 
 
 @numba.njit(cache=True)
