@@ -3,6 +3,7 @@ time-series files and compiled PD controllers on joints and on the base, each ag
 form computed here."""
 
 import functools
+import json
 import math
 
 import numba
@@ -313,6 +314,36 @@ def test_base_pd_on_attitude_and_position_matches_the_linear_closed_form():
     assert np.abs(trajectory.base_pose[:, :2, 3]).max() < 1e-12   # no force off the z axis
 
 
+def reaction_wheel():
+    """The free body with a wheel spinning about its z axis through its origin."""
+    b = softloco.ModelBuilder(gravity=(0.0, 0.0, 0.0))
+    b.add_base("hull", softloco.RigidInertia(MASS, rotational_inertia=np.diag(INERTIA)))
+    b.add_body("wheel", "hull", softloco.RevoluteJoint((0, 0, 1)),
+               softloco.RigidInertia(0.1, rotational_inertia=np.diag([1e-4, 1e-4, 2e-4])))
+    return b.build()
+
+
+def test_base_attitude_pd_through_a_reaction_wheel():
+    """BasePD with joints={"wheel": -e_mz}: the wheel torque -m reacts on the hull as the
+    commanded moment m, and the angular momentum about z is conserved, so the hull's own
+    I_z th'' = -kp th - kd th' (the wheel's spin inertia drops out); fitted to 1e-6."""
+    kp, kd = 2.0, 0.02
+    pose = np.eye(4)
+    pose[:3, :3] = exp_so3(np.array([0.0, 0.0, 0.3]))
+    controller = BasePD([0, 0, 0, 0, 0, kp], [0, 0, 0, 0, 0, kd],
+                        joints={"wheel": [0, 0, 0, 0, 0, -1.0]})
+    trajectory = softloco.simulate(
+        reaction_wheel(), softloco.State(pose, np.zeros(6), np.zeros(1), np.zeros(1)), 2.0,
+        rtol=1e-10, atol=1e-12, samples=2001, torques={"hull": controller})
+    R = trajectory.base_pose[:, :3, :3]
+    angle = np.arctan2(R[:, 1, 0], R[:, 0, 0])
+    omega, zeta = _fitted_oscillation(trajectory.time, angle)
+    assert abs(omega / np.sqrt(kp / INERTIA[2]) - 1) < 1e-6
+    assert abs(zeta / (kd / (2 * np.sqrt(kp * INERTIA[2]))) - 1) < 1e-6
+    assert np.allclose(trajectory.joint_torque[:, 0],
+                       kp * angle + kd * trajectory.base_twist[:, 5], atol=1e-12)
+
+
 def test_base_pd_saturation_and_target():
     """A saturated position gain pushes with the limit: v_dot = limit / m toward the target."""
     target = np.eye(4)
@@ -339,6 +370,18 @@ def test_rate_limited_base_pd_slews_at_its_rate():
     t = trajectory.time
     assert np.abs(trajectory.base_pose[:, 0, 3] - rate * t**3 / (6 * MASS)).max() < 1e-11
     assert np.abs(trajectory.base_acceleration[:, 0] - rate * t / MASS).max() < 1e-9
+
+
+def test_descriptions_of_the_new_laws_go_into_result_files():
+    """The laws' descriptions (the result files' metadata) are JSON and name the parameters."""
+    model = clamped_beam(segments=4)
+    field = TabulatedStrainField((0.0, 0.5), (0.0, 1.0), np.ones((2, 2)), component="bending_a")
+    wave = compile_laws(model, {"eel": [CurvatureWave(PolynomialEnvelope((1.0, 2.0)), 1.0, 0.5)]})
+    controller = compile_laws(model, torques={"clamp": BasePD(
+        1.0, 0.1, ki=0.5, joints={"eel.strain[1]": np.ones(6)})})
+    text = json.dumps([wave.description, controller.description, field.describe()])
+    assert '"coefficients": [1.0, 2.0]' in text and '"eel.strain[1]": [1.0' in text
+    assert controller.controller_states == 6
 
 
 def _csv(tmp_path, text):
@@ -383,6 +426,10 @@ def test_time_series_file_errors_name_the_file_and_column(tmp_path, text, column
     (None, {"clamp": PD(1, 1)}, ["torques['clamp']", "BasePD controllers only"]),
     (None, {"eel.strain[2]": BasePD(1, 1)}, ["torques['eel.strain[2]']", "acts on the base"]),
     (None, {"nope": 1.0}, ["torques = 'nope'", "the reference body 'clamp' (BasePD)"]),
+    (None, {"clamp": BasePD(1, 1, joints={"eel.strain[9]": np.ones(6)})},
+     ["torques['clamp'] joints = 'eel.strain[9]'", "'eel.strain[3]'"]),
+    ({"eel.strain[2]": Harmonic(1, 1)}, {"clamp": BasePD(1, 1, joints={"eel.strain[2]": np.ones(6)})},
+     ["torques['clamp'] joints = 'eel.strain[2]'", "one torque-driven coordinate"]),
 ])
 def test_actuation_errors_name_the_field_and_the_value(motions, torques, fragments):
     with pytest.raises(ModelError) as info:
@@ -398,6 +445,8 @@ def test_actuation_errors_name_the_field_and_the_value(motions, torques, fragmen
     (lambda: PD(1.0, 0.1, rate_limit=0.0), "rate_limit = 0.0"),
     (lambda: PD(1.0, 0.1, rate_limit=1.0, time_constant=0.0), "time_constant = 0.0"),
     (lambda: BasePD(1.0, 0.0, rate_limit=-1.0), "rate_limit = -1.0"),
+    (lambda: BasePD(1.0, 0.0, joints={}), "joints = {}"),
+    (lambda: BasePD(1.0, 0.0, joints={"wheel": [1.0]}), "joints['wheel'] = [1.0]"),
     (lambda: BasePD([1.0, 2.0], 0.0), "kp = [1.0, 2.0]"),
     (lambda: BasePD(1.0, 0.0, limit=0.0), "limit = 0.0"),
     (lambda: BasePD(1.0, 0.0, target_pose=np.zeros((4, 4))), "target_pose"),

@@ -6,11 +6,12 @@ A *time law* is a function of time with two derivatives, ``r(t), r_dot(t), r_ddo
 (``simulate(motions=...)``), be the target of a :class:`PD` controller, or be a torque profile.
 
 A *torque law* gives an actuation torque that may depend on the joint's state: :class:`Spring`,
-:class:`Damper`, :class:`PD` (optionally saturated), :class:`TorqueProfile`, a number (constant
-torque), or :class:`UserTorque` (a Python callable). Several laws on one coordinate add up; the
-joint's own passive spring-damper (from the model) acts in addition. :class:`BasePD`, keyed by
-the reference body's name, is a saturated PD controller of the base pose and twist whose output
-is a wrench on the base.
+:class:`Damper`, :class:`PD` (a PD or PID controller, with saturation and a rate limit),
+:class:`TorqueProfile`, a number (constant torque), or :class:`UserTorque` (a Python callable).
+Several laws on one coordinate add up; the joint's own passive spring-damper (from the model)
+acts in addition. :class:`BasePD`, keyed by the reference body's name, is the same controller
+of the base pose and twist, whose output is a wrench on the base (or torques on chosen joints).
+PID integrals and rate-limited actuators are *controller states*, integrated with the system.
 
 A *whole-beam law* (:class:`BeamLaw`, in :mod:`softloco.integrate.beam_laws`) imposes one strain
 component on every strain joint of a geometrically exact beam; it expands into one time law per
@@ -298,6 +299,10 @@ class BasePD(TorqueLaw):
     :class:`PD` (6 more states, from 0). Key it by the reference body's name:
     ``simulate(..., torques={"thorax": BasePD(...)})``; several add up.
 
+    The wrench acts on the base, or, given ``joints``, on chosen joint coordinates instead:
+    ``tau_k = weights_k . [f; m]`` (a reaction wheel about z: ``{"wheel": (0, 0, 0, 0, 0, -1)}``,
+    the wheel's torque reacting on the base as the commanded moment).
+
     Parameters
     ----------
     kp : float or (6,)          N/m (position, body axes), N m/rad (attitude).
@@ -308,19 +313,32 @@ class BasePD(TorqueLaw):
     ki : float or (6,)          N/(m s), N m/(rad s); None (the default): no integral, no state.
     rate_limit : float or (6,)  N/s, N m/s (> 0); None (the default): no actuator states.
     time_constant : float       s, > 0: the actuators' lag when ``rate_limit`` is given.
+    joints : dict, optional     ``{coordinate key ("joint" or "joint[k]"): (6,) weights}``,
+                                N m (or N) per N and per N m; None: the wrench acts on the base.
     """
 
     def __init__(self, kp, kd, target_pose=None, target_twist=None, limit=math.inf, ki=None,
-                 rate_limit=None, time_constant=1e-3):
+                 rate_limit=None, time_constant=1e-3, joints=None):
         self.kp, self.kd = _six(kp, "kp"), _six(kd, "kd")
         self.ki = None if ki is None else _six(ki, "ki")
         self.rate_limit = None if rate_limit is None else _six(rate_limit, "rate_limit", 0.0)
         self.time_constant = as_number(time_constant, "time_constant", ModelError, 0.0)
+        if joints is not None and (not isinstance(joints, dict) or not joints):
+            raise field_error(ModelError, "joints", joints,
+                              "must be a non-empty dict {coordinate key: 6 weights}")
+        self.joints = None if joints is None else {
+            key: as_float_array(weights, (6,), f"joints[{key!r}]", ModelError)
+            for key, weights in joints.items()}
         self.target_pose = np.eye(4) if target_pose is None else \
             as_rigid_transform(target_pose, "target_pose", ModelError)
         self.target_twist = np.zeros(6) if target_twist is None else \
             as_float_array(target_twist, (6,), "target_twist", ModelError)
         self.limit = _six(limit, "limit", minimum=0.0)
+
+    def describe(self):
+        joints = None if self.joints is None else {
+            key: weights.tolist() for key, weights in self.joints.items()}
+        return {**super().describe(), "joints": joints}
 
 
 @dataclass(frozen=True, eq=False)
@@ -407,6 +425,9 @@ class LawTable(NamedTuple):
     base_time_constant : (B,)    their actuators' lags, s.
     base_state : (B, 2) int64    indices in z of the first of their 6 integrals and of their 6
                                  actuator wrench components (-1: none).
+    base_on_base : (B,) bool     True: the controller's wrench acts on the base; False: on
+                                 the joint coordinates through ``base_joint_weights``.
+    base_joint_weights : (B, nv, 6)   torque on each coordinate per wrench component.
     """
 
     law_kind: np.ndarray
@@ -428,6 +449,8 @@ class LawTable(NamedTuple):
     base_rate: np.ndarray
     base_time_constant: np.ndarray
     base_state: np.ndarray
+    base_on_base: np.ndarray
+    base_joint_weights: np.ndarray
 
 
 class CompiledLaws(NamedTuple):
@@ -541,17 +564,26 @@ class _Builder:
         self.states += count
         return self.states - count
 
-    def base_controller(self, law, field):
-        """Add the :class:`BasePD` ``law`` (anything else: an error naming ``field``)."""
+    def base_controller(self, model, law, imposed, field):
+        """Add the :class:`BasePD` ``law`` of ``model`` (anything else: an error naming
+        ``field``); its ``joints`` must be torque-driven (``imposed`` (nv,) False)."""
         if not isinstance(law, BasePD):
             raise field_error(ModelError, field, law, "the reference body takes BasePD "
                               "controllers only (it has no joint coordinates)")
         states = (self.controller_states(6, law.ki is not None),
                   self.controller_states(6, law.rate_limit is not None))
-        self.base_controllers.append((law, states))
+        weights = np.zeros((model.nv, 6))
+        for key, row in (law.joints or {}).items():
+            coordinates = _coordinates(model, key, f"{field} joints")
+            if len(coordinates) != 1 or imposed[coordinates[0]]:
+                raise field_error(ModelError, f"{field} joints", key, "must name one "
+                                  "torque-driven coordinate ('joint' with one degree of "
+                                  "freedom or 'joint[k]')")
+            weights[coordinates[0]] = row
+        self.base_controllers.append((law, states, weights))
 
     def table(self, motion_law):
-        terms, base = self.terms, self.base_controllers
+        terms, base = self.terms, [(law, states) for law, states, _ in self.base_controllers]
         return LawTable(
             np.array(self.law_kind, dtype=np.int64),
             np.array(self.law_param, dtype=float).reshape(-1, 5),
@@ -574,6 +606,9 @@ class _Builder:
                       for c, _ in base]).reshape(-1, 6),
             np.array([c.time_constant for c, _ in base], dtype=float),
             np.array([states for _, states in base], dtype=np.int64).reshape(-1, 2),
+            np.array([law.joints is None for law, _ in base], dtype=np.bool_),
+            np.array([weights for _, _, weights in self.base_controllers]).reshape(
+                len(base), motion_law.size, 6),
         )
 
 
@@ -660,7 +695,7 @@ def compile_laws(model, motions=None, torques=None):
         laws, field = _as_list(laws), f"torques[{key!r}]"
         if key == base:
             for law in laws:
-                builder.base_controller(law, field)
+                builder.base_controller(model, law, imposed, field)
         else:
             _joint_torques(builder, model, key, laws, imposed, field)
         description["torques"][str(key)] = [_jsonable(law) for law in laws]
@@ -811,12 +846,12 @@ def torque_law_values(table, values, q, dq, z, tau, z_rate):
 
 
 @numba.njit(cache=True)
-def base_control_wrench(table, base_pose, base_twist, z, out, z_rate):
-    """Add the wrench ``[f; m]`` (6,) of the :class:`BasePD` controllers of ``table`` at the
-    base pose (4, 4, body to world), twist (6,, body frame) and controller states ``z`` to
-    ``out`` (6,): body frame of the base, about its origin, N and N m. Writes the rates of
-    their integrals into ``z_rate``."""
-    error, relative = np.empty(6), np.empty((3, 3))
+def base_control(table, base_pose, base_twist, z, base_wrench, tau, z_rate):
+    """Apply the :class:`BasePD` controllers of ``table`` at the base pose (4, 4, body to
+    world), twist (6,, body frame) and controller states ``z``: add their wrenches ``[f; m]``
+    (N, N m; body frame of the base, about its origin) to ``base_wrench`` (6,), or their joint
+    torques to ``tau`` (nv,); write the rates of their states into ``z_rate``."""
+    error, relative, output = np.empty(6), np.empty((3, 3)), np.empty(6)
     for c in range(table.base_kp.shape[0]):
         target, integral, actuator = table.base_target[c], table.base_state[c, 0], \
             table.base_state[c, 1]
@@ -828,10 +863,16 @@ def base_control_wrench(table, base_pose, base_twist, z, out, z_rate):
                                   + target[2, i] * base_pose[2, k])
         error[3:] = log_so3(relative)
         for i in range(6):
-            out[i] += _controller_output(
+            output[i] = _controller_output(
                 -table.base_kp[c, i] * error[i]
                 - table.base_kd[c, i] * (base_twist[i] - table.base_target_twist[c, i]),
                 error[i], (table.base_ki[c, i], table.base_limit[c, i],
                            table.base_time_constant[c], table.base_rate[c, i]),
                 (integral + i if integral >= 0 else -1, actuator + i if actuator >= 0 else -1),
                 z, z_rate)
+        if table.base_on_base[c]:
+            base_wrench += output
+        else:
+            for dof in range(tau.shape[0]):
+                for i in range(6):
+                    tau[dof] += table.base_joint_weights[c, dof, i] * output[i]

@@ -353,7 +353,10 @@ def simulate(model, initial_state, duration, *, method="dop853", rtol=1e-6, atol
         Output times: ``samples`` evenly spaced on [0, duration] (default 201), or the sorted
         array ``sample_times`` (s). Values there come from each method's dense output.
     motions, torques : dict
-        Joint laws keyed by joint name or ``"joint[k]"``, see :mod:`softloco.integrate.laws`.
+        Joint laws keyed by joint name (a beam's strain joints too: ``"eel.strain[3]"``) or
+        ``"joint[k]"``; whole-beam laws (:mod:`softloco.integrate.beam_laws`) in ``motions``
+        keyed by a beam's name; :class:`~softloco.integrate.laws.BasePD` in ``torques`` keyed by
+        the reference body's name. See :mod:`softloco.integrate.laws` and docs/integration.md.
     loads : sequence
         Load objects (``wrenches`` and optionally ``report``, docs/integration.md); their
         wrenches add up. Gravity comes from the model.

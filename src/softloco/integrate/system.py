@@ -44,7 +44,7 @@ from softloco.dynamics.kinematics import body_motion, system_invariants
 from softloco.errors import StateError, field_error
 from softloco.integrate.laws import (
     apply_motions,
-    base_control_wrench,
+    base_control,
     evaluate_python_laws,
     time_law_values,
     torque_law_values,
@@ -228,15 +228,16 @@ def _loads(system, t, base_pose, base_twist, q, dq, tau):
 
 
 @numba.njit(cache=True, inline="always")
-def _with_base_control(system, base_pose, base_twist, z, z_rate, wrench):
+def _with_base_control(system, base_pose, base_twist, z, z_rate, wrench, tau):
     """The external wrenches ``wrench`` (nb, 6, or empty) with the wrench of the base
     controllers (:class:`~softloco.integrate.laws.BasePD`) added to row 0, the base's (body
-    frame, about its origin); writes the rates of their integrals into ``z_rate``."""
+    frame, about its origin), or their joint torques to ``tau``; writes the rates of their
+    states into ``z_rate``."""
     if system.laws.base_kp.shape[0] == 0:
         return wrench
     if wrench.shape[0] == 0:
         wrench = np.zeros((system.modal_index.shape[0], 6))
-    base_control_wrench(system.laws, base_pose, base_twist, z, wrench[0], z_rate)
+    base_control(system.laws, base_pose, base_twist, z, wrench[0], tau, z_rate)
     return wrench
 
 
@@ -251,7 +252,7 @@ def evaluate(system, t, base_pose, base_twist, q, dq, z, z_rate):
     """
     q_eff, dq_eff, ddq_imposed, tau = joint_inputs(system, t, q, dq, z, z_rate)
     wrench, added, modal = _loads(system, t, base_pose, base_twist, q_eff, dq_eff, tau)
-    wrench = _with_base_control(system, base_pose, base_twist, z, z_rate, wrench)
+    wrench = _with_base_control(system, base_pose, base_twist, z, z_rate, wrench, tau)
     base_acc, ddq, tau_out, body_wrench, body_acc, poses = mixed_dynamics_kernel(
         *system.kernel, base_pose, base_twist, q_eff, dq_eff, system.imposed, ddq_imposed, tau,
         system.fixed_base, np.zeros(6), wrench, added, modal)
