@@ -10,9 +10,11 @@ block                   size     meaning
 ``q``                   nq       joint coordinates (the modal coordinates of floating-frame
                                  bodies are blocks of q, so they need no block of their own)
 ``dq``                  nv       joint velocities
-``z``                   nc       controller states: the integrals of the PID terms
-                                 (:class:`~softloco.integrate.laws.PD` with ``ki``,
-                                 :class:`~softloco.integrate.laws.BasePD` with ``ki``)
+``z``                   nc       controller states: the integrals of the PID terms and the
+                                 outputs of the rate-limited actuators
+                                 (:class:`~softloco.integrate.laws.PD` and
+                                 :class:`~softloco.integrate.laws.BasePD` with ``ki`` or
+                                 ``rate_limit``), from 0 at t = 0
 ======================  =======  ==========================================================
 
 The chart's ``anchor`` (4, 4) is the base pose at the start of the current step; ``theta`` is
@@ -177,7 +179,7 @@ def _call_python_forces(t, poses, twists, base_pose, base_twist, q, dq):
 @numba.njit(cache=True)
 def joint_inputs(system, t, q, dq, z, z_rate):
     """Joint state with imposed coordinates from their laws, imposed accelerations, torques at
-    the controller states ``z`` (nc,); writes the rates of the joints' PID integrals into
+    the controller states ``z`` (nc,); writes the rates of the joint controllers' states into
     ``z_rate`` (nc,)."""
     laws = system.laws
     python_values = _call_python_motions(t) if system.python_laws > 0 else np.empty((0, 3))
