@@ -227,8 +227,8 @@ def test_pid_integral_rejects_a_constant_torque_as_the_linear_closed_form():
                                    torques={"link": [PD(kp, kd, ki=ki), disturbance]})
     exact = linear_response(pid_matrix(J, kp, kd, ki), [0.0, disturbance / J, 0.0],
                             [0.1, 0.0, 0.0], trajectory.time)
-    assert np.abs(trajectory.q[:, 0] - exact[:, 0]).max() < 1e-9
-    assert np.abs(trajectory.dq[:, 0] - exact[:, 1]).max() < 1e-8
+    assert np.abs(trajectory.q[:, 0] - exact[:, 0]).max() < 1e-10
+    assert np.abs(trajectory.dq[:, 0] - exact[:, 1]).max() < 1e-9
 
 
 def test_saturated_pid_does_not_wind_up():
@@ -249,7 +249,7 @@ def test_saturated_pid_does_not_wind_up():
     exact = linear_response(pid_matrix(J, kp, kd, ki), np.zeros(3), [*saturated(t1), 0.0],
                             t[after] - t1)
     assert np.all(np.abs(kp * exact[:, 0] + kd * exact[:, 1] + ki * exact[:, 2]) < limit)
-    assert np.abs(trajectory.q[after, 0] - exact[:, 0]).max() < 1e-8
+    assert np.abs(trajectory.q[after, 0] - exact[:, 0]).max() < 1e-10
 
 
 def test_rate_limited_pd_slews_at_its_rate():
@@ -287,7 +287,7 @@ def test_base_pid_holds_the_altitude_against_gravity():
                                 ki=[0, 0, ki, 0, 0, 0])})
     exact = linear_response(pid_matrix(MASS, kp, kd, ki), [0.0, -g, 0.0], [0.05, 0.0, 0.0],
                             trajectory.time)
-    assert np.abs(trajectory.base_pose[:, 2, 3] - exact[:, 0]).max() < 1e-9
+    assert np.abs(trajectory.base_pose[:, 2, 3] - exact[:, 0]).max() < 1e-10
     assert np.abs(trajectory.base_pose[:, :3, :3] - np.eye(3)).max() < 1e-12
 
 
