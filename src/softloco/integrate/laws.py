@@ -418,16 +418,9 @@ class LawTable(NamedTuple):
     torque_law : (M,) int64      time law of a PD target or a profile (-1 otherwise).
     torque_state : (M, 2) int64  indices in the controller states z of a PD's integral and of
                                  its actuator torque (-1: none).
-    base_kp, base_kd, base_ki : (B, 6)   gains of the B :class:`BasePD` controllers.
-    base_target : (B, 4, 4)      their target poses (world).
-    base_target_twist : (B, 6)   their target twists (base body frame).
-    base_limit, base_rate : (B, 6)   their saturations and rate limits of each wrench component.
-    base_time_constant : (B,)    their actuators' lags, s.
-    base_state : (B, 2) int64    indices in z of the first of their 6 integrals and of their 6
-                                 actuator wrench components (-1: none).
-    base_on_base : (B,) bool     True: the controller's wrench acts on the base; False: on
-                                 the joint coordinates through ``base_joint_weights``.
-    base_joint_weights : (B, nv, 6)   torque on each coordinate per wrench component.
+    base : BaseControl or None   the :class:`BasePD` controllers; None without any, so that
+                                 the step loop compiles a specialisation without them (a
+                                 branch merely present costs about 2 us per evaluation).
     """
 
     law_kind: np.ndarray
@@ -440,17 +433,37 @@ class LawTable(NamedTuple):
     torque_param: np.ndarray
     torque_law: np.ndarray
     torque_state: np.ndarray
-    base_kp: np.ndarray
-    base_kd: np.ndarray
-    base_ki: np.ndarray
-    base_target: np.ndarray
-    base_target_twist: np.ndarray
-    base_limit: np.ndarray
-    base_rate: np.ndarray
-    base_time_constant: np.ndarray
-    base_state: np.ndarray
-    base_on_base: np.ndarray
-    base_joint_weights: np.ndarray
+    base: Any
+
+
+class BaseControl(NamedTuple):
+    """The compiled :class:`BasePD` controllers (B of them).
+
+    Attributes
+    ----------
+    kp, kd, ki : (B, 6)          gains.
+    target : (B, 4, 4)           target poses (world).
+    target_twist : (B, 6)        target twists (base body frame).
+    limit, rate : (B, 6)         saturations and rate limits of each wrench component.
+    time_constant : (B,)         the actuators' lags, s.
+    state : (B, 2) int64         indices in z of the first of their 6 integrals and of their 6
+                                 actuator wrench components (-1: none).
+    on_base : (B,) bool          True: the wrench acts on the base; False: on the joint
+                                 coordinates through ``joint_weights``.
+    joint_weights : (B, nv, 6)   torque on each coordinate per wrench component.
+    """
+
+    kp: np.ndarray
+    kd: np.ndarray
+    ki: np.ndarray
+    target: np.ndarray
+    target_twist: np.ndarray
+    limit: np.ndarray
+    rate: np.ndarray
+    time_constant: np.ndarray
+    state: np.ndarray
+    on_base: np.ndarray
+    joint_weights: np.ndarray
 
 
 class CompiledLaws(NamedTuple):
@@ -564,6 +577,24 @@ class _Builder:
         self.states += count
         return self.states - count
 
+    def base_control(self, nv):
+        """The :class:`BaseControl` of the base controllers, None without any."""
+        base = self.base_controllers
+        if not base:
+            return None
+        return BaseControl(
+            np.array([c.kp for c, _, _ in base]), np.array([c.kd for c, _, _ in base]),
+            np.array([np.zeros(6) if c.ki is None else c.ki for c, _, _ in base]),
+            np.array([c.target_pose for c, _, _ in base]),
+            np.array([c.target_twist for c, _, _ in base]),
+            np.array([c.limit for c, _, _ in base]),
+            np.array([np.full(6, math.inf) if c.rate_limit is None else c.rate_limit
+                      for c, _, _ in base]),
+            np.array([c.time_constant for c, _, _ in base], dtype=float),
+            np.array([states for _, states, _ in base], dtype=np.int64),
+            np.array([c.joints is None for c, _, _ in base], dtype=np.bool_),
+            np.array([weights for _, _, weights in base]).reshape(len(base), nv, 6))
+
     def base_controller(self, model, law, imposed, field):
         """Add the :class:`BasePD` ``law`` of ``model`` (anything else: an error naming
         ``field``); its ``joints`` must be torque-driven (``imposed`` (nv,) False)."""
@@ -583,7 +614,7 @@ class _Builder:
         self.base_controllers.append((law, states, weights))
 
     def table(self, motion_law):
-        terms, base = self.terms, [(law, states) for law, states, _ in self.base_controllers]
+        terms = self.terms
         return LawTable(
             np.array(self.law_kind, dtype=np.int64),
             np.array(self.law_param, dtype=float).reshape(-1, 5),
@@ -596,19 +627,7 @@ class _Builder:
                      dtype=float).reshape(-1, 6),
             np.array([t[3] for t in terms], dtype=np.int64),
             np.array([t[4] for t in terms], dtype=np.int64).reshape(-1, 2),
-            np.array([c.kp for c, _ in base]).reshape(-1, 6),
-            np.array([c.kd for c, _ in base]).reshape(-1, 6),
-            np.array([np.zeros(6) if c.ki is None else c.ki for c, _ in base]).reshape(-1, 6),
-            np.array([c.target_pose for c, _ in base]).reshape(-1, 4, 4),
-            np.array([c.target_twist for c, _ in base]).reshape(-1, 6),
-            np.array([c.limit for c, _ in base]).reshape(-1, 6),
-            np.array([np.full(6, math.inf) if c.rate_limit is None else c.rate_limit
-                      for c, _ in base]).reshape(-1, 6),
-            np.array([c.time_constant for c, _ in base], dtype=float),
-            np.array([states for _, states in base], dtype=np.int64).reshape(-1, 2),
-            np.array([law.joints is None for law, _ in base], dtype=np.bool_),
-            np.array([weights for _, _, weights in self.base_controllers]).reshape(
-                len(base), motion_law.size, 6),
+            self.base_control(motion_law.size),
         )
 
 
@@ -845,16 +864,17 @@ def torque_law_values(table, values, q, dq, z, tau, z_rate):
             tau[dof] += values[table.torque_law[m], 0]
 
 
-@numba.njit(cache=True)
-def base_control(table, base_pose, base_twist, z, base_wrench, tau, z_rate):
-    """Apply the :class:`BasePD` controllers of ``table`` at the base pose (4, 4, body to
-    world), twist (6,, body frame) and controller states ``z``: add their wrenches ``[f; m]``
-    (N, N m; body frame of the base, about its origin) to ``base_wrench`` (6,), or their joint
-    torques to ``tau`` (nv,); write the rates of their states into ``z_rate``."""
+@numba.njit(cache=True, inline="always")
+def base_control(control, base_pose, base_twist, z, base_wrench, tau, z_rate):
+    """Apply the :class:`BasePD` controllers ``control`` (a :class:`BaseControl`) at the base
+    pose (4, 4, body to world), twist (6,, body frame) and controller states ``z``: add their
+    wrenches ``[f; m]`` (N, N m; body frame of the base, about its origin) to ``base_wrench``
+    (6,), or their joint torques to ``tau`` (nv,); write the rates of their states into
+    ``z_rate``."""
     error, relative, output = np.empty(6), np.empty((3, 3)), np.empty(6)
-    for c in range(table.base_kp.shape[0]):
-        target, integral, actuator = table.base_target[c], table.base_state[c, 0], \
-            table.base_state[c, 1]
+    for c in range(control.kp.shape[0]):
+        target, integral, actuator = control.target[c], control.state[c, 0], \
+            control.state[c, 1]
         for i in range(3):
             error[i] = 0.0
             for k in range(3):
@@ -864,15 +884,15 @@ def base_control(table, base_pose, base_twist, z, base_wrench, tau, z_rate):
         error[3:] = log_so3(relative)
         for i in range(6):
             output[i] = _controller_output(
-                -table.base_kp[c, i] * error[i]
-                - table.base_kd[c, i] * (base_twist[i] - table.base_target_twist[c, i]),
-                error[i], (table.base_ki[c, i], table.base_limit[c, i],
-                           table.base_time_constant[c], table.base_rate[c, i]),
+                -control.kp[c, i] * error[i]
+                - control.kd[c, i] * (base_twist[i] - control.target_twist[c, i]),
+                error[i], (control.ki[c, i], control.limit[c, i],
+                           control.time_constant[c], control.rate[c, i]),
                 (integral + i if integral >= 0 else -1, actuator + i if actuator >= 0 else -1),
                 z, z_rate)
-        if table.base_on_base[c]:
+        if control.on_base[c]:
             base_wrench += output
         else:
             for dof in range(tau.shape[0]):
                 for i in range(6):
-                    tau[dof] += table.base_joint_weights[c, dof, i] * output[i]
+                    tau[dof] += control.joint_weights[c, dof, i] * output[i]

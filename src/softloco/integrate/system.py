@@ -40,6 +40,8 @@ from typing import NamedTuple
 
 import numba
 import numpy as np
+from numba.core import types
+from numba.extending import overload
 
 from softloco.dynamics.kernels import mixed_dynamics_kernel
 from softloco.dynamics.kinematics import body_motion, system_invariants
@@ -229,18 +231,26 @@ def _loads(system, t, base_pose, base_twist, q, dq, tau):
     return wrench, added, modal
 
 
-@numba.njit(cache=True, inline="always")
-def _with_base_control(system, base_pose, base_twist, z, z_rate, wrench, tau):
+def _with_base_control(control, base_pose, base_twist, z, z_rate, wrench, tau, nb):
     """The external wrenches ``wrench`` (nb, 6, or empty) with the wrench of the base
-    controllers (:class:`~softloco.integrate.laws.BasePD`) added to row 0, the base's (body
-    frame, about its origin), or their joint torques to ``tau``; writes the rates of their
-    states into ``z_rate``."""
-    if system.laws.base_kp.shape[0] == 0:
-        return wrench
-    if wrench.shape[0] == 0:
-        wrench = np.zeros((system.modal_index.shape[0], 6))
-    base_control(system.laws, base_pose, base_twist, z, wrench[0], tau, z_rate)
-    return wrench
+    controllers ``control`` (:class:`~softloco.integrate.laws.BaseControl`) added to row 0, the
+    base's (body frame, about its origin), or their joint torques added to ``tau``; writes the
+    rates of their states into ``z_rate``. Compiled through :func:`_with_base_control_typed`."""
+
+
+@overload(_with_base_control, inline="always")
+def _with_base_control_typed(control, base_pose, base_twist, z, z_rate, wrench, tau, nb):
+    """:func:`_with_base_control` chosen by type: without base controllers (``control`` None)
+    nothing is compiled in (a branch merely present cost 2 us per evaluation, measured on a
+    pendulum)."""
+    if isinstance(control, types.NoneType):
+        return lambda control, base_pose, base_twist, z, z_rate, wrench, tau, nb: wrench
+
+    def apply(control, base_pose, base_twist, z, z_rate, wrench, tau, nb):
+        out = wrench if wrench.shape[0] > 0 else np.zeros((nb, 6))
+        base_control(control, base_pose, base_twist, z, out[0], tau, z_rate)
+        return out
+    return apply
 
 
 @numba.njit(cache=True, inline="always")
@@ -254,7 +264,8 @@ def evaluate(system, t, base_pose, base_twist, q, dq, z, z_rate):
     """
     q_eff, dq_eff, ddq_imposed, tau = joint_inputs(system, t, q, dq, z, z_rate)
     wrench, added, modal = _loads(system, t, base_pose, base_twist, q_eff, dq_eff, tau)
-    wrench = _with_base_control(system, base_pose, base_twist, z, z_rate, wrench, tau)
+    wrench = _with_base_control(system.laws.base, base_pose, base_twist, z, z_rate, wrench, tau,
+                                system.modal_index.shape[0])
     base_acc, ddq, tau_out, body_wrench, body_acc, poses = mixed_dynamics_kernel(
         *system.kernel, base_pose, base_twist, q_eff, dq_eff, system.imposed, ddq_imposed, tau,
         system.fixed_base, np.zeros(6), wrench, added, modal)
