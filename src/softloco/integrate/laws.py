@@ -6,9 +6,16 @@ A *time law* is a function of time with two derivatives, ``r(t), r_dot(t), r_ddo
 (``simulate(motions=...)``), be the target of a :class:`PD` controller, or be a torque profile.
 
 A *torque law* gives an actuation torque that may depend on the joint's state: :class:`Spring`,
-:class:`Damper`, :class:`PD`, :class:`TorqueProfile`, a number (constant torque), or
-:class:`UserTorque` (a Python callable). Several laws on one coordinate add up; the joint's own
-passive spring-damper (from the model) acts in addition.
+:class:`Damper`, :class:`PD` (a PD or PID controller, with saturation and a rate limit),
+:class:`TorqueProfile`, a number (constant torque), or :class:`UserTorque` (a Python callable).
+Several laws on one coordinate add up; the joint's own passive spring-damper (from the model)
+acts in addition. :class:`BasePD`, keyed by the reference body's name, is the same controller
+of the base pose and twist, whose output is a wrench on the base (or torques on chosen joints).
+PID integrals and rate-limited actuators are *controller states*, integrated with the system.
+
+A *whole-beam law* (:class:`BeamLaw`, in :mod:`softloco.integrate.beam_laws`) imposes one strain
+component on every strain joint of a geometrically exact beam; it expands into one time law per
+coordinate, so it is evaluated like any other.
 
 Every law except the two ``User*`` ones is compiled into flat arrays (:func:`compile_laws`) and
 evaluated inside the compiled integrator at no Python cost. A ``User*`` law runs Python at every
@@ -24,7 +31,9 @@ import numpy as np
 from scipy.interpolate import CubicSpline
 
 from softloco.errors import ModelError, StateError, field_error
-from softloco.validation import as_number
+from softloco.integrate.time_series import read_time_series
+from softloco.spatial.lie import log_so3
+from softloco.validation import as_float_array, as_number, as_rigid_transform
 
 LAW_HARMONIC = 0
 LAW_SPLINE = 1
@@ -126,6 +135,18 @@ class Tabulated(TimeLaw):
         # coefficients of (t - times[k])^3, ^2, ^1, ^0 on interval k
         self._coefficients = np.ascontiguousarray(spline.c.T)
 
+    @classmethod
+    def from_csv(cls, path, column, time_column=None, bc_type="not-a-knot", periodic=False):
+        """The spline through column ``column`` of the CSV file ``path`` against its time column.
+
+        The file has a header row naming its columns and one row of numbers per sample;
+        ``time_column`` (default: the first column) holds the times in s, strictly increasing.
+        Missing files, unknown columns, non-numeric cells and non-increasing times raise a
+        :class:`~softloco.errors.ModelError` naming the file and the column.
+        """
+        times, values = read_time_series(path, column, time_column)
+        return cls(times, values, bc_type=bc_type, periodic=periodic)
+
     def describe(self):
         return {"law": "Tabulated", "times": self.times.tolist(), "values": self.values.tolist(),
                 "bc_type": self.bc_type, "periodic": self.periodic}
@@ -190,22 +211,134 @@ class Damper(TorqueLaw):
         object.__setattr__(self, "damping", _finite(self.damping, "damping"))
 
 
+def _limit(value, field):
+    """A saturation bound (> 0, inf: none) as a float."""
+    return as_number(value, field, ModelError, minimum=0.0, allow_inf=True)
+
+
 @dataclass(frozen=True, eq=False)
 class PD(TorqueLaw):
-    """``tau = -kp (q - r(t)) - kd (dq - r_dot(t))`` tracking ``target`` (a TimeLaw or a number)."""
+    """A PD (PID with ``ki``) controller of one coordinate tracking ``target``::
+
+        e = q - r(t),   u = -kp e - kd (dq - r_dot(t)) - ki z,   c = clip(u, -limit, limit)
+
+    and ``tau = c``, with ``z = int e dt`` (from z = 0 at t = 0) when ``ki != 0``: a controller
+    state integrated with the system (appended to the state vector after dq). Anti-windup by
+    conditional integration: z stops integrating while u is saturated and e would deepen the
+    saturation.
+
+    With a ``rate_limit``, the torque is an actuator state instead (from tau = 0 at t = 0), a
+    first-order lag of time constant ``time_constant`` whose slew rate is limited::
+
+        d tau/dt = clip((c - tau) / time_constant, -rate_limit, rate_limit)
+
+    (a pure rate limiter is the limit ``time_constant -> 0``, which is stiff).
+
+    Parameters
+    ----------
+    kp : float        N m/rad (or N/m; N m^2 for a beam curvature in 1/m).
+    kd : float        N m s/rad (or N s/m).
+    target : TimeLaw or float   the set point r(t), rad or m (a number: constant).
+    limit : float     saturation of the torque, N m or N (> 0; inf, the default: none).
+    ki : float        N m/(rad s) (or N/(m s)); 0 (the default): no integral term, no state.
+    rate_limit : float     N m/s (or N/s), > 0; inf (the default): no actuator state.
+    time_constant : float  s, > 0: the actuator's lag when ``rate_limit`` is finite.
+    """
 
     kp: float
     kd: float
     target: Any = 0.0
+    limit: float = math.inf
+    ki: float = 0.0
+    rate_limit: float = math.inf
+    time_constant: float = 1e-3
 
     def __post_init__(self):
         object.__setattr__(self, "kp", _finite(self.kp, "kp"))
         object.__setattr__(self, "kd", _finite(self.kd, "kd"))
+        object.__setattr__(self, "ki", _finite(self.ki, "ki"))
+        object.__setattr__(self, "limit", _limit(self.limit, "limit"))
+        object.__setattr__(self, "rate_limit", _limit(self.rate_limit, "rate_limit"))
+        object.__setattr__(self, "time_constant", as_number(self.time_constant,
+                                                            "time_constant", ModelError, 0.0))
         if not isinstance(self.target, TimeLaw):
             object.__setattr__(self, "target", Constant(_finite(self.target, "target")))
 
     def describe(self):
-        return {"law": "PD", "kp": self.kp, "kd": self.kd, "target": self.target.describe()}
+        return {"law": "PD", "kp": self.kp, "kd": self.kd, "ki": self.ki,
+                "target": self.target.describe(), "limit": self.limit,
+                "rate_limit": self.rate_limit, "time_constant": self.time_constant}
+
+
+def _six(value, field, minimum=None):
+    """A number or 6 numbers as a (6,) float array (>= ``minimum`` if given, inf allowed then)."""
+    array = np.broadcast_to(np.asarray(value, dtype=float), (6,)).copy() \
+        if np.ndim(value) == 0 or np.shape(value) == (6,) else None
+    finite = array is not None and (np.all(np.isfinite(array)) if minimum is None
+                                    else not np.any(np.isnan(array)))
+    if not finite or (minimum is not None and np.any(array <= minimum)):
+        bound = "" if minimum is None else f" > {minimum:g} (inf: none)"
+        raise field_error(ModelError, field, value, f"must be a number or 6 numbers{bound}, "
+                          "[x, y, z, about x, about y, about z] in the base's body frame")
+    return array
+
+
+class BasePD(TorqueLaw):
+    """A PD controller of the reference body's pose and twist, acting as a wrench on the base.
+
+    With the base pose ``g = (R, p)`` (body to world) and twist ``eta = [v; w]`` (body frame),
+    the error ``e = [R^T (p - p_target); log(R_target^T R)]`` (m, rad; body axes, ``log`` the
+    rotation vector, |.| <= pi) gives the wrench ``[f; m]`` (N, N m; body frame of the base,
+    about its origin), each component clipped to ``[-limit, limit]``::
+
+        [f; m] = clip(-kp * e - kd * (eta - target_twist) - ki * z, -limit, limit)
+
+    (``*`` componentwise), with ``z = int e dt`` (6 controller states, from 0 at t = 0, with the
+    conditional integration of :class:`PD`) when ``ki`` is given, and, with a ``rate_limit``,
+    the wrench an actuator state following that command through the rate-limited lag of
+    :class:`PD` (6 more states, from 0). Key it by the reference body's name:
+    ``simulate(..., torques={"thorax": BasePD(...)})``; several add up.
+
+    The wrench acts on the base, or, given ``joints``, on chosen joint coordinates instead:
+    ``tau_k = weights_k . [f; m]`` (a reaction wheel about z: ``{"wheel": (0, 0, 0, 0, 0, -1)}``,
+    the wheel's torque reacting on the base as the commanded moment).
+
+    Parameters
+    ----------
+    kp : float or (6,)          N/m (position, body axes), N m/rad (attitude).
+    kd : float or (6,)          N s/m, N m s/rad.
+    target_pose : (4, 4)        world pose of the set point (default: the identity).
+    target_twist : (6,)         body-frame twist set point [m/s; rad/s] (default: zero).
+    limit : float or (6,)       saturation of each wrench component, N or N m (inf: none).
+    ki : float or (6,)          N/(m s), N m/(rad s); None (the default): no integral, no state.
+    rate_limit : float or (6,)  N/s, N m/s (> 0); None (the default): no actuator states.
+    time_constant : float       s, > 0: the actuators' lag when ``rate_limit`` is given.
+    joints : dict, optional     ``{coordinate key ("joint" or "joint[k]"): (6,) weights}``,
+                                N m (or N) per N and per N m; None: the wrench acts on the base.
+    """
+
+    def __init__(self, kp, kd, target_pose=None, target_twist=None, limit=math.inf, ki=None,
+                 rate_limit=None, time_constant=1e-3, joints=None):
+        self.kp, self.kd = _six(kp, "kp"), _six(kd, "kd")
+        self.ki = None if ki is None else _six(ki, "ki")
+        self.rate_limit = None if rate_limit is None else _six(rate_limit, "rate_limit", 0.0)
+        self.time_constant = as_number(time_constant, "time_constant", ModelError, 0.0)
+        if joints is not None and (not isinstance(joints, dict) or not joints):
+            raise field_error(ModelError, "joints", joints,
+                              "must be a non-empty dict {coordinate key: 6 weights}")
+        self.joints = None if joints is None else {
+            key: as_float_array(weights, (6,), f"joints[{key!r}]", ModelError)
+            for key, weights in joints.items()}
+        self.target_pose = np.eye(4) if target_pose is None else \
+            as_rigid_transform(target_pose, "target_pose", ModelError)
+        self.target_twist = np.zeros(6) if target_twist is None else \
+            as_float_array(target_twist, (6,), "target_twist", ModelError)
+        self.limit = _six(limit, "limit", minimum=0.0)
+
+    def describe(self):
+        joints = None if self.joints is None else {
+            key: weights.tolist() for key, weights in self.joints.items()}
+        return {**super().describe(), "joints": joints}
 
 
 @dataclass(frozen=True, eq=False)
@@ -240,10 +373,28 @@ class UserTorque(TorqueLaw):
         return _describe_callable(self)
 
 
+class BeamLaw:
+    """Base class of the laws imposing one strain component along a whole geometrically exact
+    beam (:mod:`softloco.integrate.beam_laws`), keyed by the beam's name in ``motions``.
+
+    A subclass gives :meth:`joint_laws`: one :class:`TimeLaw` per strain joint, the imposed
+    strain deviation ``q = xi - xi_rest`` of the driven component at the joint's node.
+    """
+
+    def joint_laws(self, model, layout, field):
+        """``[(coordinate index in q, TimeLaw), ...]`` for the beam of ``layout`` (a
+        :class:`~softloco.bodies.BeamLayout` of ``model``); errors name ``field``."""
+        raise NotImplementedError
+
+    def describe(self):
+        """A JSON-serialisable description (kind and parameters), stored in result files."""
+        return {"law": type(self).__name__, **{k: _jsonable(v) for k, v in vars(self).items()}}
+
+
 def _jsonable(value):
     if isinstance(value, np.ndarray):
         return value.tolist()
-    if isinstance(value, TimeLaw | TorqueLaw):
+    if isinstance(value, TimeLaw | TorqueLaw | BeamLaw):
         return value.describe()
     return value
 
@@ -262,9 +413,14 @@ class LawTable(NamedTuple):
     motion_law : (nv,) int64     time law imposing each coordinate, -1 where torque-driven.
     torque_kind : (M,) int64     ``TORQUE_*`` code of each torque term.
     torque_dof : (M,) int64      coordinate the term acts on.
-    torque_param : (M, 2)        spring: stiffness, rest; damper: damping, 0; PD: kp, kd;
-                                 constant: torque, 0.
+    torque_param : (M, 6)        spring: stiffness, rest; damper: damping; PD: kp, kd, limit, ki,
+                                 time constant, rate limit; constant: torque (unused entries 0).
     torque_law : (M,) int64      time law of a PD target or a profile (-1 otherwise).
+    torque_state : (M, 2) int64  indices in the controller states z of a PD's integral and of
+                                 its actuator torque (-1: none).
+    base : BaseControl or None   the :class:`BasePD` controllers; None without any, so that
+                                 the step loop compiles a specialisation without them (a
+                                 branch merely present costs about 2 us per evaluation).
     """
 
     law_kind: np.ndarray
@@ -276,13 +432,47 @@ class LawTable(NamedTuple):
     torque_dof: np.ndarray
     torque_param: np.ndarray
     torque_law: np.ndarray
+    torque_state: np.ndarray
+    base: Any
+
+
+class BaseControl(NamedTuple):
+    """The compiled :class:`BasePD` controllers (B of them).
+
+    Attributes
+    ----------
+    kp, kd, ki : (B, 6)          gains.
+    target : (B, 4, 4)           target poses (world).
+    target_twist : (B, 6)        target twists (base body frame).
+    limit, rate : (B, 6)         saturations and rate limits of each wrench component.
+    time_constant : (B,)         the actuators' lags, s.
+    state : (B, 2) int64         indices in z of the first of their 6 integrals and of their 6
+                                 actuator wrench components (-1: none).
+    on_base : (B,) bool          True: the wrench acts on the base; False: on the joint
+                                 coordinates through ``joint_weights``.
+    joint_weights : (B, nv, 6)   torque on each coordinate per wrench component.
+    """
+
+    kp: np.ndarray
+    kd: np.ndarray
+    ki: np.ndarray
+    target: np.ndarray
+    target_twist: np.ndarray
+    limit: np.ndarray
+    rate: np.ndarray
+    time_constant: np.ndarray
+    state: np.ndarray
+    on_base: np.ndarray
+    joint_weights: np.ndarray
 
 
 class CompiledLaws(NamedTuple):
     """What :func:`compile_laws` returns: the arrays, the Python callables and a description.
 
     ``python_laws`` lists the :class:`UserMotion` laws in the order of their ``LAW_PYTHON``
-    index; ``python_torques`` the ``(coordinate, UserTorque)`` pairs.
+    index; ``python_torques`` the ``(coordinate, UserTorque)`` pairs; ``controller_states`` is
+    the number of controller states (PID integrals, rate-limited actuators), appended to the
+    state vector.
     """
 
     table: LawTable
@@ -290,28 +480,37 @@ class CompiledLaws(NamedTuple):
     python_laws: tuple
     python_torques: tuple
     description: dict
+    controller_states: int
 
 
-def _coordinates(model, key, field):
-    """Coordinates addressed by ``"joint"`` (all of them) or ``"joint[k]"`` (the k-th)."""
-    name, index = key, None
-    if isinstance(key, str) and key.endswith("]") and "[" in key:
-        name, _, rest = key.partition("[")
-        try:
-            index = int(rest[:-1])
-        except ValueError:
-            raise field_error(ModelError, field, key, "must be 'joint' or 'joint[k]'") from None
-    if not isinstance(name, str) or name not in model.joint_names:
-        raise field_error(ModelError, field, key,
-                          f"must name a joint with degrees of freedom, one of "
-                          f"{list(model.joint_names)} (optionally 'joint[k]')")
-    joint = model.joint_slice(name)
-    coordinates = list(range(joint.start, joint.stop))
-    if index is None:
-        return coordinates
-    if not 0 <= index < len(coordinates):
-        raise field_error(ModelError, field, key, f"coordinate index must be in [0, {len(coordinates)})")
-    return [coordinates[index]]
+def _coordinates(model, key, field, others=""):
+    """Coordinates addressed by a joint's name (all of them) or by ``"joint[k]"`` (its k-th).
+
+    A joint whose own name ends in brackets (a beam's strain joint ``"eel.strain[3]"``) is found
+    by its name first; ``"eel.strain[3][1]"`` is then its coordinate 1. ``others`` names the
+    other keys valid for ``field``, for the error message.
+    """
+    if isinstance(key, str) and key in model.joint_names:
+        block = model.joint_slice(key)
+        return list(range(block.start, block.stop))
+    name, _, index = key.rpartition("[") if isinstance(key, str) else ("", "", "")
+    if name in model.joint_names and index.endswith("]") and index[:-1].isdigit():
+        block = model.joint_slice(name)
+        if int(index[:-1]) < block.stop - block.start:
+            return [block.start + int(index[:-1])]
+        raise field_error(ModelError, field, key, f"joint {name!r} has coordinates 0 to "
+                          f"{block.stop - block.start - 1}")
+    raise field_error(ModelError, field, key,
+                      f"must name a joint with degrees of freedom, one of "
+                      f"{list(model.joint_names)}, or one of its coordinates 'joint[k]'{others}")
+
+
+def _beam_layout(model, key, field):
+    """The layout of the geometrically exact beam called ``key`` (a whole-beam law's key)."""
+    if key not in model.beams:
+        raise field_error(ModelError, field, key, f"a whole-beam law must be keyed by a "
+                          f"geometrically exact beam, one of {list(model.beams)}")
+    return model.beams[key]
 
 
 class _Builder:
@@ -320,6 +519,7 @@ class _Builder:
     def __init__(self):
         self.law_kind, self.law_param, self.starts, self.coefs = [], [], [], []
         self.python_laws, self.python_torques, self.terms = [], [], []
+        self.base_controllers, self.states = [], 0
         self._index = {}
 
     def time_law(self, law, field):
@@ -347,19 +547,71 @@ class _Builder:
     def torque(self, law, dof, field):
         if isinstance(law, TimeLaw):
             law = TorqueProfile(law)
+        stateless = (-1, -1)
         if isinstance(law, Spring):
-            self.terms.append((TORQUE_SPRING, dof, (law.stiffness, law.rest), -1))
+            self.terms.append((TORQUE_SPRING, dof, (law.stiffness, law.rest), -1, stateless))
         elif isinstance(law, Damper):
-            self.terms.append((TORQUE_DAMPER, dof, (law.damping, 0.0), -1))
+            self.terms.append((TORQUE_DAMPER, dof, (law.damping,), -1, stateless))
         elif isinstance(law, PD):
-            self.terms.append((TORQUE_PD, dof, (law.kp, law.kd), self.time_law(law.target, field)))
+            self.terms.append((TORQUE_PD, dof, (law.kp, law.kd, law.limit, law.ki,
+                                                law.time_constant, law.rate_limit),
+                               self.time_law(law.target, field),
+                               (self.controller_states(1, law.ki != 0.0),
+                                self.controller_states(1, law.rate_limit < math.inf))))
         elif isinstance(law, TorqueProfile):
-            self.terms.append((TORQUE_PROFILE, dof, (0.0, 0.0), self.time_law(law.law, field)))
+            self.terms.append((TORQUE_PROFILE, dof, (), self.time_law(law.law, field),
+                               stateless))
         elif isinstance(law, UserTorque):
-            self.terms.append((TORQUE_PYTHON, dof, (0.0, 0.0), len(self.python_torques)))
+            self.terms.append((TORQUE_PYTHON, dof, (), len(self.python_torques), stateless))
             self.python_torques.append((dof, law))
+        elif isinstance(law, BasePD):
+            raise field_error(ModelError, field, law.describe(), "a BasePD acts on the base: "
+                              "key it by the reference body's name")
         else:
-            self.terms.append((TORQUE_CONSTANT, dof, (_finite(law, field), 0.0), -1))
+            self.terms.append((TORQUE_CONSTANT, dof, (_finite(law, field),), -1, stateless))
+
+    def controller_states(self, count, needed=True):
+        """Reserve ``count`` controller states if ``needed``; the index of the first, or -1."""
+        if not needed:
+            return -1
+        self.states += count
+        return self.states - count
+
+    def base_control(self, nv):
+        """The :class:`BaseControl` of the base controllers, None without any."""
+        base = self.base_controllers
+        if not base:
+            return None
+        return BaseControl(
+            np.array([c.kp for c, _, _ in base]), np.array([c.kd for c, _, _ in base]),
+            np.array([np.zeros(6) if c.ki is None else c.ki for c, _, _ in base]),
+            np.array([c.target_pose for c, _, _ in base]),
+            np.array([c.target_twist for c, _, _ in base]),
+            np.array([c.limit for c, _, _ in base]),
+            np.array([np.full(6, math.inf) if c.rate_limit is None else c.rate_limit
+                      for c, _, _ in base]),
+            np.array([c.time_constant for c, _, _ in base], dtype=float),
+            np.array([states for _, states, _ in base], dtype=np.int64),
+            np.array([c.joints is None for c, _, _ in base], dtype=np.bool_),
+            np.array([weights for _, _, weights in base]).reshape(len(base), nv, 6))
+
+    def base_controller(self, model, law, imposed, field):
+        """Add the :class:`BasePD` ``law`` of ``model`` (anything else: an error naming
+        ``field``); its ``joints`` must be torque-driven (``imposed`` (nv,) False)."""
+        if not isinstance(law, BasePD):
+            raise field_error(ModelError, field, law, "the reference body takes BasePD "
+                              "controllers only (it has no joint coordinates)")
+        states = (self.controller_states(6, law.ki is not None),
+                  self.controller_states(6, law.rate_limit is not None))
+        weights = np.zeros((model.nv, 6))
+        for key, row in (law.joints or {}).items():
+            coordinates = _coordinates(model, key, f"{field} joints")
+            if len(coordinates) != 1 or imposed[coordinates[0]]:
+                raise field_error(ModelError, f"{field} joints", key, "must name one "
+                                  "torque-driven coordinate ('joint' with one degree of "
+                                  "freedom or 'joint[k]')")
+            weights[coordinates[0]] = row
+        self.base_controllers.append((law, states, weights))
 
     def table(self, motion_law):
         terms = self.terms
@@ -371,8 +623,11 @@ class _Builder:
             motion_law,
             np.array([t[0] for t in terms], dtype=np.int64),
             np.array([t[1] for t in terms], dtype=np.int64),
-            np.array([t[2] for t in terms], dtype=float).reshape(-1, 2),
+            np.array([(*t[2], *(0.0,) * (6 - len(t[2]))) for t in terms],
+                     dtype=float).reshape(-1, 6),
             np.array([t[3] for t in terms], dtype=np.int64),
+            np.array([t[4] for t in terms], dtype=np.int64).reshape(-1, 2),
+            self.base_control(motion_law.size),
         )
 
 
@@ -384,21 +639,66 @@ def _as_mapping(value, field):
     return value
 
 
+def _as_list(laws):
+    """A law or a list (tuple) of laws as a list."""
+    return list(laws) if isinstance(laws, list | tuple) else [laws]
+
+
+def _motion_laws(model, key, laws, field):
+    """``[(coordinate, TimeLaw), ...]`` of ``motions[key]``: a TimeLaw on a joint's coordinates,
+    or whole-beam laws (one, or a list: one per strain component) on a beam."""
+    if isinstance(laws, BeamLaw) or isinstance(laws, list | tuple):
+        layout = _beam_layout(model, key, "motions")
+        pairs = [pair for law in _as_list(laws) for pair in _beam_law(law, field).joint_laws(
+            model, layout, field)]
+        coordinates = [dof for dof, _ in pairs]
+        if len(set(coordinates)) < len(coordinates):
+            raise field_error(ModelError, field, [law.describe() for law in _as_list(laws)],
+                              "two whole-beam laws drive the same strain component")
+        return pairs
+    return [(dof, laws) for dof in _coordinates(
+        model, key, "motions", f", or a geometrically exact beam {list(model.beams)} with a "
+        f"whole-beam law")]
+
+
+def _beam_law(law, field):
+    if not isinstance(law, BeamLaw):
+        raise field_error(ModelError, field, law, "must be a whole-beam law (CurvatureWave, "
+                          "TabulatedStrainField) or a list of them")
+    return law
+
+
+def _joint_torques(builder, model, key, laws, imposed, field):
+    """Add the torque ``laws`` of ``torques[key]`` on the torque-driven coordinates of ``key``
+    (``imposed`` (nv,) marks the imposed ones)."""
+    for dof in _coordinates(model, key, "torques",
+                            f", or the reference body {model.body_names[0]!r} (BasePD)"):
+        if imposed[dof]:
+            raise field_error(ModelError, "torques", key,
+                              "the joint's motion is imposed; its torque is computed")
+        for law in laws:
+            builder.torque(law, dof, field)
+
+
 def compile_laws(model, motions=None, torques=None):
     """Compile ``motions`` and ``torques`` (dicts keyed by joint name or ``"joint[k]"``).
 
-    ``motions[key]`` is a TimeLaw imposing the coordinates of ``key`` (``bo = 1``);
+    ``motions[key]`` is a TimeLaw imposing the coordinates of ``key`` (``bo = 1``), or, keyed
+    by a geometrically exact beam's name, a whole-beam law (or a list of them);
     ``torques[key]`` a torque law, a TimeLaw (torque profile), a number, or a list of them
-    (summed), acting on torque-driven coordinates. Returns :class:`CompiledLaws`.
+    (summed), acting on torque-driven coordinates, and ``torques[base body name]`` a
+    :class:`BasePD` (or a list). Returns :class:`CompiledLaws`.
     """
     motions, torques = _as_mapping(motions, "motions"), _as_mapping(torques, "torques")
     builder = _Builder()
     motion_law = np.full(model.nv, -1, dtype=np.int64)
     description = {"motions": {}, "torques": {}}
     for key, law in motions.items():
-        for dof in _coordinates(model, key, "motions"):
-            motion_law[dof] = builder.time_law(law, f"motions[{key!r}]")
-        description["motions"][str(key)] = law.describe()
+        field = f"motions[{key!r}]"
+        for dof, coordinate_law in _motion_laws(model, key, law, field):
+            motion_law[dof] = builder.time_law(coordinate_law, field)
+        description["motions"][str(key)] = _jsonable(law) if not isinstance(law, list | tuple) \
+            else [_jsonable(item) for item in law]
     imposed = motion_law >= 0
     modal = imposed & ~model.joint_coordinates
     if modal.any():
@@ -409,19 +709,17 @@ def compile_laws(model, motions=None, torques=None):
         if imposed[start:start + dof].any() != imposed[start:start + dof].all():
             raise field_error(ModelError, "motions", list(motions),
                               f"joint {model.joint_name_of_body(j)!r} must be imposed as a whole")
+    base = model.body_names[0]
     for key, laws in torques.items():
-        laws = list(laws) if isinstance(laws, list | tuple) else [laws]
-        for dof in _coordinates(model, key, "torques"):
-            if imposed[dof]:
-                raise field_error(ModelError, "torques", key,
-                                  "the joint's motion is imposed; its torque is computed")
+        laws, field = _as_list(laws), f"torques[{key!r}]"
+        if key == base:
             for law in laws:
-                builder.torque(law, dof, f"torques[{key!r}]")
-        description["torques"][str(key)] = [
-            law.describe() if isinstance(law, TimeLaw | TorqueLaw) else law for law in laws
-        ]
+                builder.base_controller(model, law, imposed, field)
+        else:
+            _joint_torques(builder, model, key, laws, imposed, field)
+        description["torques"][str(key)] = [_jsonable(law) for law in laws]
     return CompiledLaws(builder.table(motion_law), imposed, tuple(builder.python_laws),
-                        tuple(builder.python_torques), description)
+                        tuple(builder.python_torques), description, builder.states)
 
 
 def evaluate_python_laws(laws, t):
@@ -511,9 +809,41 @@ def apply_motions(table, values, q, dq, ddq_imposed):
             ddq_imposed[dof] = 0.0
 
 
+@numba.njit(cache=True, inline="always")
+def _saturated(command, error, ki, limit):
+    """``clip(command, -limit, limit)`` and the rate of the integral of ``error`` behind its
+    ``-ki z`` term: ``error``, or 0 while the command is saturated and integrating would
+    deepen the saturation (conditional integration, the anti-windup of :class:`PD`)."""
+    deepening = (command > limit and ki * error < 0.0) or (command < -limit and ki * error > 0.0)
+    return min(max(command, -limit), limit), 0.0 if deepening else error
+
+
+@numba.njit(cache=True, inline="always")
+def _controller_output(command, error, gains, states, z, z_rate):
+    """The output of one PD channel and the rates of its states.
+
+    ``command`` is ``-kp e - kd e_dot``; ``gains`` = (ki, limit, time constant, rate limit);
+    ``states`` = (integral slot, actuator slot) in ``z`` (-1: none). Returns the saturated
+    command, or the actuator state that follows it (:class:`PD`).
+    """
+    ki, limit, time_constant, rate_limit = gains
+    integral, actuator = states
+    if integral >= 0:
+        command -= ki * z[integral]
+    output, rate = _saturated(command, error, ki, limit)
+    if integral >= 0:
+        z_rate[integral] = rate
+    if actuator >= 0:
+        slew = (output - z[actuator]) / time_constant
+        z_rate[actuator] = min(max(slew, -rate_limit), rate_limit)
+        output = z[actuator]
+    return output
+
+
 @numba.njit(cache=True)
-def torque_law_values(table, values, q, dq, tau):
-    """Add the compiled torque laws at the state ``q, dq`` (nv,) to ``tau`` (nv,)."""
+def torque_law_values(table, values, q, dq, z, tau, z_rate):
+    """Add the compiled torque laws at the state ``q, dq`` (nv,) and controller states ``z``
+    to ``tau`` (nv,); write the rates of the PID integrals into ``z_rate``."""
     for m in range(table.torque_kind.shape[0]):
         kind, dof = table.torque_kind[m], table.torque_dof[m]
         a, b = table.torque_param[m, 0], table.torque_param[m, 1]
@@ -524,7 +854,45 @@ def torque_law_values(table, values, q, dq, tau):
         elif kind == TORQUE_DAMPER:
             tau[dof] -= a * dq[dof]
         elif kind == TORQUE_PD:
-            k = table.torque_law[m]
-            tau[dof] -= a * (q[dof] - values[k, 0]) + b * (dq[dof] - values[k, 1])
+            k, param = table.torque_law[m], table.torque_param[m]
+            error = q[dof] - values[k, 0]
+            tau[dof] += _controller_output(
+                -a * error - b * (dq[dof] - values[k, 1]), error,
+                (param[3], param[2], param[4], param[5]),
+                (table.torque_state[m, 0], table.torque_state[m, 1]), z, z_rate)
         elif kind == TORQUE_PROFILE:
             tau[dof] += values[table.torque_law[m], 0]
+
+
+@numba.njit(cache=True, inline="always")
+def base_control(control, base_pose, base_twist, z, base_wrench, tau, z_rate):
+    """Apply the :class:`BasePD` controllers ``control`` (a :class:`BaseControl`) at the base
+    pose (4, 4, body to world), twist (6,, body frame) and controller states ``z``: add their
+    wrenches ``[f; m]`` (N, N m; body frame of the base, about its origin) to ``base_wrench``
+    (6,), or their joint torques to ``tau`` (nv,); write the rates of their states into
+    ``z_rate``."""
+    error, relative, output = np.empty(6), np.empty((3, 3)), np.empty(6)
+    for c in range(control.kp.shape[0]):
+        target, integral, actuator = control.target[c], control.state[c, 0], \
+            control.state[c, 1]
+        for i in range(3):
+            error[i] = 0.0
+            for k in range(3):
+                error[i] += base_pose[k, i] * (base_pose[k, 3] - target[k, 3])
+                relative[i, k] = (target[0, i] * base_pose[0, k] + target[1, i] * base_pose[1, k]
+                                  + target[2, i] * base_pose[2, k])
+        error[3:] = log_so3(relative)
+        for i in range(6):
+            output[i] = _controller_output(
+                -control.kp[c, i] * error[i]
+                - control.kd[c, i] * (base_twist[i] - control.target_twist[c, i]),
+                error[i], (control.ki[c, i], control.limit[c, i],
+                           control.time_constant[c], control.rate[c, i]),
+                (integral + i if integral >= 0 else -1, actuator + i if actuator >= 0 else -1),
+                z, z_rate)
+        if control.on_base[c]:
+            base_wrench += output
+        else:
+            for dof in range(tau.shape[0]):
+                for i in range(6):
+                    tau[dof] += control.joint_weights[c, dof, i] * output[i]

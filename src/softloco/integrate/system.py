@@ -10,6 +10,11 @@ block                   size     meaning
 ``q``                   nq       joint coordinates (the modal coordinates of floating-frame
                                  bodies are blocks of q, so they need no block of their own)
 ``dq``                  nv       joint velocities
+``z``                   nc       controller states: the integrals of the PID terms and the
+                                 outputs of the rate-limited actuators
+                                 (:class:`~softloco.integrate.laws.PD` and
+                                 :class:`~softloco.integrate.laws.BasePD` with ``ki`` or
+                                 ``rate_limit``), from 0 at t = 0
 ======================  =======  ==========================================================
 
 The chart's ``anchor`` (4, 4) is the base pose at the start of the current step; ``theta`` is
@@ -35,12 +40,15 @@ from typing import NamedTuple
 
 import numba
 import numpy as np
+from numba.core import types
+from numba.extending import overload
 
 from softloco.dynamics.kernels import dynamics_passes, kinematics_pass
 from softloco.dynamics.kinematics import system_invariants
 from softloco.errors import StateError, field_error
 from softloco.integrate.laws import (
     apply_motions,
+    base_control,
     evaluate_python_laws,
     time_law_values,
     torque_law_values,
@@ -71,6 +79,7 @@ class RunSystem(NamedTuple):
     python_laws : int       number of :class:`UserMotion` laws (evaluated in Python).
     python_forces : bool    True if loads or :class:`UserTorque` laws must be called.
     nq, nv : int            joint coordinate and velocity counts.
+    nc : int                controller state count (the last block of the state vector).
     """
 
     model: object
@@ -88,10 +97,17 @@ class RunSystem(NamedTuple):
     python_forces: bool
     nq: int
     nv: int
+    nc: int
 
 
 def state_size(system):
     """Length n of the state vector of ``system``."""
+    return Q_START + system.nq + system.nv + system.nc
+
+
+@numba.njit(cache=True, inline="always")
+def controller_start(system):
+    """Offset of the controller states z in the state vector."""
     return Q_START + system.nq + system.nv
 
 
@@ -163,8 +179,10 @@ def _call_python_forces(t, poses, twists, base_pose, base_twist, q, dq):
 
 
 @numba.njit(cache=True)
-def joint_inputs(system, t, q, dq):
-    """Joint state with imposed coordinates from their laws, imposed accelerations, torques."""
+def joint_inputs(system, t, q, dq, z, z_rate):
+    """Joint state with imposed coordinates from their laws, imposed accelerations, torques at
+    the controller states ``z`` (nc,); writes the rates of the joint controllers' states into
+    ``z_rate`` (nc,)."""
     laws = system.laws
     python_values = _call_python_motions(t) if system.python_laws > 0 else np.empty((0, 3))
     values = np.empty((laws.law_kind.shape[0], 3))
@@ -173,7 +191,7 @@ def joint_inputs(system, t, q, dq):
     ddq_imposed = np.empty(system.nv)
     apply_motions(laws, values, q_eff, dq_eff, ddq_imposed)
     tau = np.zeros(system.nv)
-    torque_law_values(laws, values, q_eff, dq_eff, tau)
+    torque_law_values(laws, values, q_eff, dq_eff, z, tau, z_rate)
     return q_eff, dq_eff, ddq_imposed, tau
 
 
@@ -213,21 +231,46 @@ def _loads(system, t, base_pose, base_twist, q, dq, tau):
     return wrench, added, modal
 
 
+def _with_base_control(control, base_pose, base_twist, z, z_rate, wrench, tau, nb):
+    """The external wrenches ``wrench`` (nb, 6, or empty) with the wrench of the base
+    controllers ``control`` (:class:`~softloco.integrate.laws.BaseControl`) added to row 0, the
+    base's (body frame, about its origin), or their joint torques added to ``tau``; writes the
+    rates of their states into ``z_rate``. Compiled through :func:`_with_base_control_typed`."""
+
+
+@overload(_with_base_control, inline="always")
+def _with_base_control_typed(control, base_pose, base_twist, z, z_rate, wrench, tau, nb):
+    """:func:`_with_base_control` chosen by type: without base controllers (``control`` None)
+    nothing is compiled in (a branch merely present cost 2 us per evaluation, measured on a
+    pendulum)."""
+    if isinstance(control, types.NoneType):
+        return lambda control, base_pose, base_twist, z, z_rate, wrench, tau, nb: wrench
+
+    def apply(control, base_pose, base_twist, z, z_rate, wrench, tau, nb):
+        out = wrench if wrench.shape[0] > 0 else np.zeros((nb, 6))
+        base_control(control, base_pose, base_twist, z, out[0], tau, z_rate)
+        return out
+    return apply
+
+
 @numba.njit(cache=True, inline="always")
-def evaluate(system, t, base_pose, base_twist, q, dq, full_outputs):
-    """All outputs of the mixed dynamics at one state, laws and loads applied: the kinematics
-    pass, the loads on the poses and twists it wrote, then the dynamics passes
-    (:mod:`softloco.dynamics.kernels`).
+def evaluate(system, t, base_pose, base_twist, q, dq, z, z_rate, full_outputs):
+    """All outputs of the mixed dynamics at one state, laws, controllers and loads applied: the
+    kinematics pass, the loads on the poses and twists it wrote, then the dynamics passes
+    (:mod:`softloco.dynamics.kernels`); the rates of the controller states ``z`` (nc,) are
+    written into ``z_rate`` (nc,).
 
     Returns ``q, dq`` (imposed coordinates from their laws) and views into the workspace: base
     acceleration (6,), ddq (nv,), actuation torques (nv,), interbody wrenches (nb, 6), body
     accelerations (nb, 6), poses (nb, 4, 4) (the wrenches and body accelerations only with
     ``full_outputs``). The next evaluation overwrites the views.
     """
-    q_eff, dq_eff, ddq_imposed, tau = joint_inputs(system, t, q, dq)
+    q_eff, dq_eff, ddq_imposed, tau = joint_inputs(system, t, q, dq, z, z_rate)
     ws = system.workspace
     kinematics_pass(system.model, ws, base_pose, base_twist, q_eff, dq_eff)
     wrench, added, modal = _loads(system, t, base_pose, base_twist, q_eff, dq_eff, tau)
+    wrench = _with_base_control(system.laws.base, base_pose, base_twist, z, z_rate, wrench, tau,
+                                system.modal_index.shape[0])
     dynamics_passes(system.model, ws, q_eff, dq_eff, system.imposed, ddq_imposed, tau,
                     system.fixed_base, np.zeros(6), wrench, added, modal, full_outputs)
     return (q_eff, dq_eff, ws.base_acceleration, ws.ddq, ws.tau, ws.body_wrench,
@@ -245,15 +288,16 @@ def chart_pose(anchor, theta):
 @numba.njit(cache=True)
 def derivative(system, t, anchor, y, out):
     """Write dy/dt (n,) at time t (s) of the state y (n,) in the chart of ``anchor`` into out."""
-    nq = system.nq
+    nq, zs = system.nq, controller_start(system)
     theta, twist = y[0:6], y[6:12]
     pose = chart_pose(anchor, theta)
     q_eff, dq_eff, base_acc, ddq, _, _, _, _ = evaluate(
-        system, t, pose, twist, y[Q_START:Q_START + nq], y[Q_START + nq:], False)
+        system, t, pose, twist, y[Q_START:Q_START + nq], y[Q_START + nq:zs], y[zs:], out[zs:],
+        False)
     out[0:6] = tangent_se3_inv(theta) @ twist
     out[6:12] = base_acc
     out[Q_START:Q_START + nq] = dq_eff
-    out[Q_START + nq:] = ddq
+    out[Q_START + nq:zs] = ddq
 
 
 @numba.njit(cache=True)
