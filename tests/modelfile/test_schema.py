@@ -33,11 +33,12 @@ def test_every_shipped_file_reads_under_the_schema(name):
     assert spec.model.nb > 1 and spec.duration > 0 and spec.loads
 
 
-def test_the_pages_examples_read_under_the_schema():
-    blocks = re.findall(r"```toml\n(.*?)```", PAGE.read_text(), re.S)
+@pytest.mark.parametrize("page", [PAGE, PAGE.parents[1] / "README.md"], ids=lambda p: p.name)
+def test_the_pages_examples_read_under_the_schema(page):
+    blocks = re.findall(r"```toml\n(.*?)```", page.read_text(), re.S)
     assert blocks
     for block in blocks:
-        assert loads_model_file(block, "docs/model-files.md").model.nb > 1
+        assert loads_model_file(block, page.name).model.nb > 1
 
 
 @pytest.mark.parametrize("table", sorted(TABLES))

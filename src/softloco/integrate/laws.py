@@ -22,6 +22,7 @@ evaluated inside the compiled integrator at no Python cost. A ``User*`` law runs
 right-hand-side evaluation: see :class:`UserTorque` for the cost.
 """
 
+import difflib
 import math
 from dataclasses import dataclass
 from typing import Any, NamedTuple
@@ -500,8 +501,10 @@ def _coordinates(model, key, field, others=""):
             return [block.start + int(index[:-1])]
         raise field_error(ModelError, field, key, f"joint {name!r} has coordinates 0 to "
                           f"{block.stop - block.start - 1}")
+    close = difflib.get_close_matches(str(key), model.joint_names, n=1)
+    hint = f" (did you mean {close[0]!r}?)" if close else ""
     raise field_error(ModelError, field, key,
-                      f"must name a joint with degrees of freedom, one of "
+                      f"must name a joint with degrees of freedom{hint}, one of "
                       f"{list(model.joint_names)}, or one of its coordinates 'joint[k]'{others}")
 
 

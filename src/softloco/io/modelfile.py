@@ -349,7 +349,10 @@ class Reader:
             return value
         if parameter == "frame":
             return self.placement(value, table, key)
-        nested = "law" if enclosing == "law" else KEY_FAMILIES.get(parameter, "profile")
+        if enclosing == "law":      # a law inside a law (a PD's target), or a beam law's envelope
+            nested = "envelope" if parameter == "amplitude" else "law"
+        else:
+            nested = KEY_FAMILIES.get(parameter, "profile")
         return self.construct(value, nested, table, key, context)
 
     # -- the document ---------------------------------------------------------------------
@@ -491,19 +494,18 @@ class Reader:
         return out
 
     def laws(self, value, table, model):
-        """{joint: law or [laws]} of [motions] or [torques], the joints checked."""
+        """{key: law or [laws]} of [motions] or [torques]. Each key is checked by the laws'
+        own compilation (:func:`~softloco.integrate.laws.compile_laws`: joints by name or
+        ``joint[k]``, beams for whole-beam laws, the base body for base controllers), its
+        error located at the key."""
         self.table(value, "", table, keys=_any_keys(value))
         out = {}
         for key, item in value.items():
-            indexed = key not in model.joint_names and key.endswith("]")
-            joint = key.rpartition("[")[0] if indexed else key
-            if joint not in model.joint_names:
-                raise self.error(table, key, item, "no joint of that name with degrees of "
-                                 f"freedom{_suggestion(joint, model.joint_names)}")
-            if isinstance(item, list) and table == "torques":
+            if isinstance(item, list):
                 out[key] = [self.law(law, table, f"{key}[{k}]") for k, law in enumerate(item)]
             else:
                 out[key] = self.law(item, table, key)
+            self.call(table, key, compile_laws, model, **{table: {key: out[key]}})
         return out
 
     def law(self, value, table, key):

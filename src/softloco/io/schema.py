@@ -24,7 +24,9 @@ from softloco.bodies import (
     TabulatedModes,
 )
 from softloco.bodies.beam import Beam
+from softloco.integrate import beam_laws as _beam_laws
 from softloco.integrate import laws as _laws
+from softloco.integrate.beam_laws import PolynomialEnvelope, TabulatedEnvelope
 from softloco.loads.flows import AmbientFlow
 from softloco.loads.points import PointLoad
 from softloco.model.inertia import RigidInertia
@@ -196,9 +198,11 @@ def _subclasses(module, base):
 
 
 def law_classes():
-    """The law classes of :mod:`softloco.integrate.laws` (time laws and torque laws), looked up
-    when a file is read, so that laws added there need no change here."""
-    return (_subclasses(_laws, _laws.TimeLaw) + _subclasses(_laws, _laws.TorqueLaw))
+    """The law classes of :mod:`softloco.integrate.laws` (time laws and torque laws) and the
+    whole-beam laws of :mod:`softloco.integrate.beam_laws`, looked up when a file is read, so
+    that laws added there need no change here."""
+    return (_subclasses(_laws, _laws.TimeLaw) + _subclasses(_laws, _laws.TorqueLaw)
+            + _subclasses(_beam_laws, _laws.BeamLaw))
 
 
 #: family -> the classes (or functions) a ``kind`` may name; the laws are :func:`law_classes`
@@ -213,6 +217,7 @@ FAMILIES = {
     "load": _subclasses(_loads, PointLoad),
     "beam": (Beam,),
     "inertia": (RigidInertia,),
+    "envelope": (PolynomialEnvelope, TabulatedEnvelope),
 }
 
 #: keys whose object is of a family other than their name's; an object under any other key
