@@ -14,6 +14,8 @@ each size times, in the same run and after warm-up (Numba compilation):
 * ``kernel``: ``mixed_dynamics_kernel(..., full_outputs=False)``: the passes the integrators'
   evaluation runs (``softloco.integrate.system.evaluate``, laws and loads aside), with the
   arrays prepared once;
+* ``evaluation``: the right-hand side ``softloco.integrate.system.derivative`` that
+  ``simulate``'s integrators call (chart, laws, the passes), called in a compiled loop;
 * on revolute trees, ``inverse_dynamics(..., base_acceleration=..., workspace=ws)`` against
   ``pin.rnea`` (the same equations once the base acceleration is imposed).
 
@@ -37,11 +39,16 @@ import sys
 import time
 import timeit
 
+import numba
 import numpy as np
 
 import softloco
 from softloco.dynamics.kernels import mixed_dynamics_kernel
 from softloco.dynamics.mixed import NO_INERTIA, NO_MODAL_INERTIA, NO_WRENCH
+from softloco.integrate.laws import compile_laws
+from softloco.integrate.runner import run_system
+from softloco.integrate.system import Q_START, derivative, state_size
+from softloco.loads.points import compile_point_loads
 from softloco.spatial.lie import exp_so3, tangent_so3, tangent_so3_rate
 
 try:
@@ -164,6 +171,46 @@ def kernel_arguments(model, workspace, state, tau):
             NO_WRENCH, NO_INERTIA, NO_MODAL_INERTIA, False)
 
 
+@numba.njit
+def _evaluations(system, anchor, y, out, count):
+    """``count`` evaluations of the integrators' right-hand side (the compiled loop of a run)."""
+    for _ in range(count):
+        derivative(system, 0.0, anchor, y, out)
+
+
+def evaluation_function(model, state, tau):
+    """The integrators' right-hand side at ``state`` with constant torques ``tau`` (the run's
+    own path: :func:`~softloco.integrate.runner.run_system`), timed in batches inside compiled
+    code: passing the run's structures from Python costs about 0.5 ms (nested NamedTuples are
+    typed in Python), which a batch of 2000 evaluations makes negligible, as a run's compiled
+    step loop does. Returns (function, accelerations it computes)."""
+    torques = {}
+    for name in model.joint_names:
+        block = model.joint_slice(name)
+        for k in range(block.stop - block.start):
+            if tau[block.start + k] != 0.0:
+                torques[name if block.stop - block.start == 1 else f"{name}[{k}]"] = float(
+                    tau[block.start + k])
+    compiled = compile_laws(model, torques=torques)
+    point_loads, _, _ = compile_point_loads(model, ())
+    system = run_system(model, compiled, point_loads, False, False)
+    y = np.zeros(state_size(system))
+    y[6:12] = state.base_twist
+    y[Q_START:Q_START + model.nq] = state.q
+    y[Q_START + model.nq:Q_START + model.nq + model.nv] = state.dq
+    out = np.empty_like(y)
+    anchor = np.ascontiguousarray(state.base_pose)
+    _evaluations(system, anchor, y, out, 1)
+    accelerations = np.concatenate([out[6:12], out[Q_START + model.nq:]]).copy()
+    batch = 2000
+
+    def evaluations():
+        _evaluations(system, anchor, y, out, batch)
+
+    evaluations.batch = batch
+    return evaluations, accelerations
+
+
 def best_times(functions, repeat, min_time):
     """Best seconds per call of each function, over ``repeat`` rounds.
 
@@ -213,6 +260,7 @@ def run_case(n, topology, repeat, min_time, joint="revolute"):
     ws = softloco.Workspace(model)
     kernel_ws = softloco.Workspace(model)
     args = kernel_arguments(model, kernel_ws, state, tau)
+    evaluations, evaluated = evaluation_function(model, state, tau)
 
     def public():
         return softloco.forward_dynamics(model, state, joint_torque=tau)
@@ -232,6 +280,10 @@ def run_case(n, topology, repeat, min_time, joint="revolute"):
         if not (np.array_equal(other.base_acceleration, result.base_acceleration)
                 and np.array_equal(other.joint_acceleration, result.joint_acceleration)):
             raise SystemExit(f"softloco's paths disagree ({topology}, {n} bodies)")
+    computed = np.concatenate([result.base_acceleration, result.joint_acceleration])
+    if relative_error(evaluated, computed) > 1e-12:
+        raise SystemExit(f"the integrators' evaluation disagrees ({topology}, {n} bodies): "
+                         f"{relative_error(evaluated, computed):.1e}")
     if pm is not None:
         data = pm.createData()
         q, v = pin_configuration(state, joint)
@@ -258,8 +310,10 @@ def run_case(n, topology, repeat, min_time, joint="revolute"):
             functions.update(inverse_timings(model, pm, state, rng, row))
     else:
         functions = {}
-    functions.update(softloco=public, workspace=with_workspace, kernel=kernel)
+    functions.update(softloco=public, workspace=with_workspace, kernel=kernel,
+                     evaluation=evaluations)
     row.update(best_times(functions, repeat, min_time))
+    row["evaluation"] /= evaluations.batch
     return row
 
 
@@ -298,7 +352,7 @@ def print_table(rows):
     has_pin = all("pin" in r for r in rows)
     header = (f"{'bodies':>6} {'joint':>9} {'topology':>9} {'pin us':>9} {'softloco us':>12} "
               f"{'ratio':>6} {'workspace us':>13} {'ratio':>6} {'kernel us':>10} {'ratio':>6} "
-              f"{'rel err':>8}")
+              f"{'evaluation us':>14} {'ratio':>6} {'rel err':>8}")
     print(header)
     print("-" * len(header))
     for r in rows:
@@ -306,9 +360,11 @@ def print_table(rows):
         ratio = f"{r['softloco'] / r['pin']:6.2f}" if has_pin else f"{'n/a':>6}"
         wratio = f"{r['workspace'] / r['pin']:6.2f}" if has_pin else f"{'n/a':>6}"
         kratio = f"{r['kernel'] / r['pin']:6.2f}" if has_pin else f"{'n/a':>6}"
+        eratio = f"{r['evaluation'] / r['pin']:6.2f}" if has_pin else f"{'n/a':>6}"
         err = f"{max(r['err_base'], r['err_joint']):8.1e}" if has_pin else f"{'n/a':>8}"
         print(f"{r['n']:6d} {r['joint']:>9} {r['topology']:>9} {pin_us} {r['softloco'] * 1e6:12.2f} {ratio} "
-              f"{r['workspace'] * 1e6:13.2f} {wratio} {r['kernel'] * 1e6:10.2f} {kratio} {err}")
+              f"{r['workspace'] * 1e6:13.2f} {wratio} {r['kernel'] * 1e6:10.2f} {kratio} "
+              f"{r['evaluation'] * 1e6:14.2f} {eratio} {err}")
     inverse = [r for r in rows if "inverse" in r]
     if inverse:
         print("\ninverse dynamics (base acceleration imposed) with a workspace against pin.rnea:")
@@ -327,7 +383,8 @@ def print_table(rows):
     groups = sorted({(r["joint"], r["topology"]) for r in rows})
     for joint, topology in groups:
         sub = [r for r in rows if r["topology"] == topology and r["joint"] == joint]
-        parts = [f"{key} {slope(sub, key):.3f}" for key in ("pin", "softloco", "workspace", "kernel")
+        parts = [f"{key} {slope(sub, key):.3f}"
+                 for key in ("pin", "softloco", "workspace", "kernel", "evaluation")
                  if has_pin or key != "pin"]
         print(f"  {joint:>9} {topology:>9}: " + ", ".join(parts))
     if has_pin:
@@ -338,12 +395,13 @@ def print_table(rows):
             return max((r[key] / r["pin"] for r in subset), default=float("nan"))
 
         worst_slope = max(slope([r for r in rows if (r["joint"], r["topology"]) == g], k)
-                          for g in groups for k in ("softloco", "workspace", "kernel"))
+                          for g in groups for k in ("softloco", "workspace", "kernel", "evaluation"))
         print()
         print(f"targets: public call with a workspace <= 1.0 from 50 bodies -> worst "
               f"{worst('workspace', big):.2f}, <= 1.5 below -> worst "
               f"{worst('workspace', small):.2f}; evaluation path <= 0.9 from 50 bodies -> worst "
-              f"{worst('kernel', big):.2f}; without a workspace, worst {worst('softloco', big):.2f}"
+              f"{worst('evaluation', big):.2f} (its dynamics passes alone {worst('kernel', big):.2f})"
+              f"; without a workspace, worst {worst('softloco', big):.2f}"
               f"; slope <= 1.1 -> worst {worst_slope:.3f}")
         big_inverse = [r for r in big if "inverse" in r]
         if big_inverse:

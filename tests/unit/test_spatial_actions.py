@@ -14,6 +14,8 @@ from softloco.spatial.lie import (
     tangent_se3,
     tangent_se3_columns_into,
     tangent_se3_dot,
+    tangent_se3_inv,
+    tangent_se3_inv_into,
     tangent_se3_rate_blocks_into,
 )
 
@@ -65,3 +67,16 @@ def test_rate_is_the_derivative_of_the_tangent_along_the_velocity(angle):
     _, a, b = exponential_coefficients(float(xi[3:] @ xi[3:]))
     tangent_se3_rate_blocks_into(xi, xi_dot, a, b, out)
     np.testing.assert_allclose(out, finite, atol=1e-8 * np.abs(finite).max())
+
+
+@pytest.mark.parametrize("angle", ANGLES[:-1] + [6.0])
+def test_inverse_tangent_on_a_vector_equals_the_matrix(angle):
+    """The chart rate ``T(theta)^-1 eta`` of the integrators (|w| < 2 pi)."""
+    rng = np.random.default_rng(int(angle * 1000) + 3)
+    out = np.empty(6)
+    for _ in range(20):
+        xi, x = twist(rng, angle), rng.normal(size=6)
+        tangent_se3_inv_into(xi, x, out, np.empty((2, 6)))
+        reference = tangent_se3_inv(xi) @ x
+        np.testing.assert_allclose(out, reference, rtol=0,
+                                   atol=1e-14 * np.abs(reference).max() * (1 + angle) ** 4)

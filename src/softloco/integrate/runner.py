@@ -327,6 +327,21 @@ class _Run:
             model=self.model)
 
 
+def run_system(model, compiled, point_loads, python_loads, fixed_base):
+    """The :class:`~softloco.integrate.system.RunSystem` (what the compiled right-hand side
+    reads) of a run of ``model`` with the compiled laws ``compiled``
+    (:func:`~softloco.integrate.laws.compile_laws`), the point loads ``point_loads``
+    (:func:`~softloco.loads.points.compile_point_loads`), ``python_loads`` True if Python loads
+    are called too, and the base clamped or not (``fixed_base``); its work arrays are new."""
+    points = model.point_table
+    return RunSystem(model.data, Workspace(model).data, points, model.modal_index,
+                     np.asarray(model.gravity, dtype=float), point_loads,
+                     new_point_motion(points), new_point_scratch(points.body.shape[0]),
+                     compiled.table, compiled.imposed, bool(fixed_base),
+                     len(compiled.python_laws), bool(python_loads or compiled.python_torques),
+                     model.nq, model.nv, compiled.controller_states)
+
+
 def simulate(model, initial_state, duration, *, method="dop853", rtol=1e-6, atol=1e-9,
              dt=None, adaptive=True, max_step=math.inf, min_step=None, samples=201,
              sample_times=None, motions=None, torques=None, loads=(), fixed_base=False,
@@ -420,13 +435,7 @@ def simulate(model, initial_state, duration, *, method="dop853", rtol=1e-6, atol
             raise field_error(StateError, "loads", load, "each load needs a wrenches() method")
     point_loads, python_loads, point_rows = compile_point_loads(model, loads)
     python = PythonInputs(model, compiled.python_laws, compiled.python_torques, python_loads)
-    points = model.point_table
-    system = RunSystem(model.data, Workspace(model).data, points, model.modal_index,
-                       np.asarray(model.gravity, dtype=float), point_loads,
-                       new_point_motion(points), new_point_scratch(points.body.shape[0]),
-                       compiled.table, compiled.imposed, bool(fixed_base),
-                       len(compiled.python_laws), bool(python_loads or compiled.python_torques),
-                       model.nq, model.nv, compiled.controller_states)
+    system = run_system(model, compiled, point_loads, bool(python_loads), fixed_base)
     settings = _settings(model, system, duration, method, rtol, atol, dt, adaptive, max_step,
                          min_step, max_energy, max_strain)
     if checkpoint_every is not None and output is None:

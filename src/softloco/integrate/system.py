@@ -56,7 +56,7 @@ from softloco.integrate.laws import (
 from softloco.loads.interface import sum_loads
 from softloco.loads.points import evaluate_point_loads
 from softloco.spatial.action import compose_into
-from softloco.spatial.lie import exp_se3, tangent_se3_inv
+from softloco.spatial.lie import exp_se3, tangent_se3_inv_into
 
 #: offset of the joint coordinates in the state vector
 Q_START = 12
@@ -294,7 +294,7 @@ def derivative(system, t, anchor, y, out):
     q_eff, dq_eff, base_acc, ddq, _, _, _, _ = evaluate(
         system, t, pose, twist, y[Q_START:Q_START + nq], y[Q_START + nq:zs], y[zs:], out[zs:],
         False)
-    out[0:6] = tangent_se3_inv(theta) @ twist
+    tangent_se3_inv_into(theta, twist, out[0:6], np.empty((2, 6)))
     out[6:12] = base_acc
     out[Q_START:Q_START + nq] = dq_eff
     out[Q_START + nq:zs] = ddq

@@ -29,6 +29,8 @@ from fractions import Fraction
 import numba
 import numpy as np
 
+from softloco.spatial.action import ad_twist_into
+
 # ---------------------------------------------------------------------------------------------
 # Coefficient series
 # ---------------------------------------------------------------------------------------------
@@ -647,6 +649,25 @@ def tangent_se3_inv(xi):
     _check_vec(xi, 6, "tangent_se3_inv: xi must have shape (6,)")
     c2, c4 = _coef_tangent_inv(xi[3] * xi[3] + xi[4] * xi[4] + xi[5] * xi[5])
     return _ad_poly(xi, 0.5, c2, 0.0, c4)
+
+
+@numba.njit(cache=True, inline="always")
+def tangent_se3_inv_into(xi, x, out, work):
+    """out (6,) = tangent_se3_inv(xi) @ x by four actions of ad(xi) on vectors (Horner:
+    ``x + A(x/2 + A(c2 x + A(A c4 x)))``, A = ad(xi)), no 6x6 matrix: the chart's
+    ``d theta/dt = T(theta)^-1 eta`` in the integrators. ``work`` is (2, 6) scratch; ``out``
+    must not be ``x``."""
+    c2, c4 = _coef_tangent_inv(xi[3] * xi[3] + xi[4] * xi[4] + xi[5] * xi[5])
+    inner, outer = work[0], work[1]
+    for r in range(6):
+        inner[r] = c4 * x[r]
+    for coefficient in (0.0, c2, 0.5):
+        ad_twist_into(xi, inner, outer)
+        for r in range(6):
+            inner[r] = coefficient * x[r] + outer[r]
+    ad_twist_into(xi, inner, outer)
+    for r in range(6):
+        out[r] = x[r] + outer[r]
 
 
 @numba.njit(cache=True)
