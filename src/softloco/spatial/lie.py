@@ -800,24 +800,24 @@ def tangent_se3_columns_into(xi, a, B, d, out):
 @numba.njit(cache=True, inline="always")
 def _rate_row(r, c, v, w, u, v_dot, w_dot, u_dot, vw, vw_dot, y, y_dot):
     """Row r of the top block of (dT/dt) xi_dot, ``dTw/dt v_dot + dQ/dt w_dot``, by the
-    derivatives of the block forms above (x = w_dot: w_dot x x = 0)."""
+    derivatives of the block forms above (x = w_dot: w_dot x x = 0). dQ/dt is the block Q
+    with its coefficients' rates (:func:`_coupling_row`), plus the coefficients times the
+    rates of V, P_2, P_3 and (v.w) W^2."""
     a1, a3, a4, alpha, beta, alpha_dot, beta_dot, a1_dot, a3_dot, a4_dot = c
     x = w_dot
     wx, w_dot_x, vx, v_dot_x = _dot(w, x), _dot(w_dot, x), _dot(v, x), _dot(v_dot, x)
     ux, u_dot_x = _dot(u, x), _dot(u_dot, x)
     w_cross, v_cross, v_dot_cross = _cross(w, x), _cross(v, x), _cross(v_dot, x)
-    P2 = v[r] * wx + w[r] * vx - 2.0 * vw * x[r]
+    coefficients_rate = _coupling_row(r, a1_dot, beta_dot, a3_dot, a4_dot, v, w, u, vw, y, x,
+                                      vx, wx, ux, v_cross, w_cross)
     P2_dot = (v_dot[r] * wx + v[r] * w_dot_x + w_dot[r] * vx + w[r] * v_dot_x
               - 2.0 * vw_dot * x[r])
-    P3 = u[r] * wx - w[r] * ux - 3.0 * vw * w_cross[r]
     P3_dot = (u_dot[r] * wx + u[r] * w_dot_x - w_dot[r] * ux - w[r] * u_dot_x
               - 3.0 * vw_dot * w_cross[r])
     W2 = w[r] * wx - y * x[r]
     W2_dot = w_dot[r] * wx + w[r] * w_dot_x - y_dot * x[r]
-    Q_dot_x = (a1_dot * v_cross[r] + a1 * v_dot_cross[r] + beta_dot * P2 + beta * P2_dot
-               + a3_dot * P3 + a3 * P3_dot - 2.0 * (a4_dot * vw + a4 * vw_dot) * W2
-               - 2.0 * a4 * vw * W2_dot)
-    return Q_dot_x
+    return (coefficients_rate + a1 * v_dot_cross[r] + beta * P2_dot + a3 * P3_dot
+            - 2.0 * a4 * (vw_dot * W2 + vw * W2_dot))
 
 
 @numba.njit(cache=True, inline="always")
