@@ -239,21 +239,19 @@ def kinematics_pass(model, ws, base_pose, base_twist, q, dq):
     for j in range(parent.shape[0]):
         if j > 0:
             i, d, s = parent[j], joint_dof[j], v_start[j]
-            if joint_kind[j] == JOINT_EXPONENTIAL:
-                _copy_pose(exp_g[j], g_rel)
-                for r in range(6):
-                    nu_local[r] = exp_nu[j, r]
-                    for k in range(d):
-                        S_local[r, k] = exp_S[j, r, k]
+            if joint_kind[j] == JOINT_EXPONENTIAL:      # from exponential_joint_motions
+                relative_pose, subspace, rate = exp_g[j], exp_S[j], exp_nu[j]
             else:
                 joint_motion_into(joint_kind[j], joint_placement[j], joint_basis[j],
                                   q[s:s + d], g_rel, S_local, nu_local)
+                relative_pose, subspace, rate = g_rel, S_local, nu_local
             modal_parent = has_modal and modal_index[i, 0] > 0
-            compose_into(distal[i] if modal_parent else poses[i], g_rel, poses[j])   # eq. 51
+            compose_into(distal[i] if modal_parent else poses[i], relative_pose,
+                         poses[j])                                                  # eq. 51
             for r in range(6):
                 relative[r] = 0.0
             for k in range(d):
-                _rotate_twist_into(poses[j], S_local[:, k], S[s + k])
+                _rotate_twist_into(poses[j], subspace[:, k], S[s + k])
                 for r in range(6):
                     relative[r] += S[s + k, r] * dq[s + k]
             _arm_into(poses, j, i, arm)
@@ -262,7 +260,7 @@ def kinematics_pass(model, ws, base_pose, base_twist, q, dq):
                 V[j, r] += relative[r]                                               # eq. 52
             ad_twist_into(V[j], relative, c[j])                                      # eq. 55
             if d > 0 and joint_kind[j] == JOINT_EXPONENTIAL:
-                _rotate_twist_into(poses[j], nu_local, scratch)
+                _rotate_twist_into(poses[j], rate, scratch)
                 for r in range(6):
                     c[j, r] += scratch[r]
         _unrotate_twist_into(poses[j], V[j], body_twist[j])
