@@ -46,14 +46,15 @@ def holding_torque(model, q, dq=None, base_pose=None, loads=(), load_factor=1.0,
     ddq = np.zeros(nv) if joint_acceleration is None else joint_acceleration
     base_pose = np.eye(4) if base_pose is None else base_pose
     wrench, added, force, modal = _load_wrench(model, 0.0, base_pose, q, dq, loads)
-    workspace = Workspace(model)
-    mixed_dynamics_kernel(
-        model_data(model, gravity=load_factor * model.gravity), workspace.data, base_pose,
-        np.zeros(6), q, dq, model.joint_coordinates, ddq, load_factor * force, True, np.zeros(6),
-        load_factor * wrench, added, modal, False,
-    )
-    # the loads' generalized forces act on the coordinates too: the actuation holds the rest
-    return workspace.result.joint_torque - load_factor * force
+    data = model.data if load_factor == 1.0 else model_data(model, load_factor * model.gravity)
+    workspace = shared_workspace(model)       # called many times per linearization: no new one
+    with workspace.lock:
+        mixed_dynamics_kernel(
+            data, workspace.data, base_pose, np.zeros(6), q, dq, model.joint_coordinates, ddq,
+            load_factor * force, True, np.zeros(6), load_factor * wrench, added, modal, False,
+        )
+        # the loads' generalized forces act on the coordinates too: the actuation holds the rest
+        return workspace.result.joint_torque - load_factor * force
 
 
 @dataclass(frozen=True)
