@@ -6,6 +6,8 @@
    0.437 s of wall time), under 60 us per evaluation.
 2. Hovering MAV, 10 flapping cycles (0.4 s simulated), floating-frame wings. The paper: under 1 s
    per cycle with MATLAB's ode45. Target: under 0.4 s in all.
+3. The same MAV under its hover controller (the controlled variant), 10 cycles. Target: under
+   0.5 s in all.
 
 For each, the split of one right-hand-side evaluation between its compiled stages, timed one
 by one at a state of the run: tree kinematics, point kinematics, the ambient flow, the loads'
@@ -40,6 +42,7 @@ from softloco.loads.points import (
     point_load_densities,
 )
 from softloco.scenarios import dead_fish_kvs, mav_hovering
+from softloco.scenarios.mav_control import HoverControl
 
 FISH_PAPER_SECONDS_PER_PERIOD = 60.0
 MAV_PAPER_SECONDS_PER_CYCLE = 1.0
@@ -149,12 +152,34 @@ def bench_mav(cycles, rtol):
     print(f"  position and twist deviation from an rtol 1e-10 run: {error:.2e} of their range")
 
 
+def bench_controlled_mav(cycles, rtol):
+    """The hover controller's MAV (softloco.scenarios.mav_control), 10 cycles. Target: under
+    0.5 s in all."""
+    control = HoverControl()
+    mav_hovering.run("controlled", duration=0.002, control=control)          # compile
+    run, wall = _timed(mav_hovering.run, parameters="controlled", cycles=cycles, rtol=rtol,
+                       atol=1e-3 * rtol, control=control)
+    reference = mav_hovering.run("controlled", cycles=cycles, rtol=1e-10, atol=1e-13,
+                                 control=control)
+    error = max(_deviation(run.trajectory.base_pose[:, :3, 3],
+                           reference.trajectory.base_pose[:, :3, 3]),
+                _deviation(run.twist, reference.twist))
+    s = run.trajectory.statistics
+    print(f"controlled MAV (hover controller), {cycles:g} cycles, DOPRI5 rtol {rtol:g}:")
+    print(f"  wall {wall:.2f} s ({s.steps} steps, {s.rhs_evaluations} evaluations, "
+          f"{1e6 * wall / max(s.rhs_evaluations, 1):.0f} us per evaluation); target < 0.5 s for "
+          f"10 cycles: {'met' if wall * 10 / cycles < 0.5 else 'NOT met'} (ratio "
+          f"{wall * 10 / cycles / 0.5:.2f})")
+    print(f"  position and twist deviation from an rtol 1e-10 run: {error:.2e} of their range")
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="smoke run: a fraction of each case")
     args = parser.parse_args()
     bench_fish(0.1 if args.quick else 1.0, rtol=1e-5)
     bench_mav(1 if args.quick else 10, rtol=1e-6)
+    bench_controlled_mav(1 if args.quick else 10, rtol=1e-6)
 
 
 if __name__ == "__main__":

@@ -119,20 +119,52 @@ def _result_file(args, name):
     return _output_folder(args) / f"{name}.h5"
 
 
+def _number_or_text(text):
+    """``text`` as a float if it reads as one, else as is (the check names the field)."""
+    try:
+        return float(text)
+    except ValueError:
+        return text
+
+
+def _hover_control(args):
+    """The :class:`~softloco.scenarios.mav_control.HoverControl` of the options, None with
+    ``--open-loop``."""
+    from softloco.errors import SoftlocoError, field_error
+    from softloco.scenarios.mav_control import HoverControl
+
+    if args.open_loop:
+        return None
+    if args.tethered:
+        raise field_error(SoftlocoError, "--tethered", True, "holds the body still: use it "
+                          "with --open-loop (the controller flies a free body)")
+    gains = {name: [_number_or_text(v) for v in getattr(args, name)]
+             for name in ("altitude_gains", "pitch_gains", "roll_gains")
+             if getattr(args, name) is not None}
+    return HoverControl(pitch=math.radians(args.pitch), climb=args.climb, **gains)
+
+
 def _run_mav(args):
-    from softloco.scenarios import mav_hovering
+    from softloco.scenarios import mav_control, mav_hovering
     from softloco.viz import mav as viz
 
-    run = mav_hovering.run(parameters=args.parameters, duration=args.duration, cycles=args.cycles,
+    control = _hover_control(args)
+    parameters = args.parameters or ("calibrated" if control is None else "controlled")
+    cycles = args.cycles or (10 if control is None else 25)
+    run = mav_hovering.run(parameters=parameters, duration=args.duration, cycles=cycles,
                            wing_model=args.wing_model, segments=args.segments,
                            coefficients=args.coefficients, rotational=args.rotational,
                            added_mass=args.added_mass, tethered=args.tethered,
                            method=args.method, rtol=args.rtol, atol=args.atol,
-                           output=_result_file(args, "mav_hovering"), overwrite=args.overwrite)
+                           output=_result_file(args, "mav_hovering"), overwrite=args.overwrite,
+                           control=control)
     written = _write_outputs(run, "mav_hovering", args, _scenario_figures(viz, "mav_hovering", args))
-    _report(f"mav-hovering ({run.parameters.name} parameters, {args.wing_model} wings): "
+    mode = "open loop" if control is None else "hover controller"
+    _report(f"mav-hovering ({run.parameters.name} parameters, {args.wing_model} wings, {mode}): "
             f"{run.trajectory.time[-1]:.3f} s simulated in {run.trajectory.statistics.wall_time:.2f} s",
             run, written)
+    if control is not None:
+        print(mav_control.headline(run.metrics))
     return 0 if run.trajectory.status == "completed" else 1
 
 
@@ -298,13 +330,27 @@ def _add_run_commands(commands):
         "mav-hovering", help="hovering flight of a moth-like MAV with passively twisting wings",
         description="Section 7 of the paper: a rigid body with two wings whose stroke is imposed "
                     "(A = 50 deg, 25 Hz) and whose leading edges twist passively under "
-                    "quasi-steady aerodynamics (Figs 4-6).",
+                    "quasi-steady aerodynamics (Figs 4-6). By default a hover controller flies "
+                    "it through the stroke (amplitude for altitude, mean offset for pitch, "
+                    "left-right amplitude difference for roll) and the summary says whether "
+                    "the hover holds; --open-loop runs the paper's open-loop flight.",
     )
-    mav.add_argument("--parameters", default="calibrated", choices=("calibrated", "paper"),
-                     help="parameter set: the paper's as printed, or the calibrated set that "
-                          "reproduces its twist and lift (default; docs/reproduction.md says what "
-                          "it does not reproduce)")
-    mav.add_argument("--cycles", type=float, default=10, help="stroke cycles to simulate (default 10)")
+    mav.add_argument("--open-loop", action="store_true",
+                     help="no controller: the paper's run (calibrated parameters, 10 cycles)")
+    mav.add_argument("--parameters", default=None, choices=("calibrated", "paper", "controlled"),
+                     help="parameter set: the paper's as printed, the calibrated set that "
+                          "reproduces its twist and lift (default with --open-loop), or the "
+                          "controlled variant, lighter wings on a heavier body (default; "
+                          "docs/reproduction.md)")
+    mav.add_argument("--cycles", type=float, default=None,
+                     help="stroke cycles to simulate (default 25, or 10 with --open-loop)")
+    mav.add_argument("--climb", type=float, default=0.0,
+                     help="commanded climb, m, at constant rate over 0.4 s (default 0: hover)")
+    mav.add_argument("--pitch", type=float, default=0.0,
+                     help="pitch set point, deg about s0 (default 0: upright)")
+    for axis, default in (("altitude", "8 1 80"), ("pitch", "0.3 0.04 0"), ("roll", "0.3 0.04 0")):
+        mav.add_argument(f"--{axis}-gains", nargs=3, default=None, metavar=("KP", "KD", "KI"),
+                         help=f"the {axis} channel's PID gains (default {default})")
     mav.add_argument("--wing-model", default="ffa", choices=("ffa", "gea"),
                      help="floating-frame wings (one torsion mode, the paper's) or geometrically exact")
     mav.add_argument("--segments", type=int, default=10, help="segments per wing with --wing-model gea")

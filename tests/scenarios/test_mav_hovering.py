@@ -45,8 +45,10 @@ def test_phase_lag_of_known_signals():
 
 
 def test_command_line_writes_results_figures_animation_and_metrics(tmp_path, capsys):
-    """``softloco run mav-hovering`` on a few milliseconds: every output is written and named."""
-    code = main(["run", "mav-hovering", "--duration", "0.004", "--out", str(tmp_path)])
+    """``softloco run mav-hovering --open-loop`` (the paper's run) on a few milliseconds: every
+    output is written and named."""
+    code = main(["run", "mav-hovering", "--open-loop", "--duration", "0.004", "--out",
+                 str(tmp_path)])
     assert code == 0
     printed = capsys.readouterr().out
     names = ["mav_hovering.h5", "mav_hovering_metrics.json", "mav_angles.png", "mav_position.png",

@@ -29,10 +29,11 @@ from softloco.integrate.laws import (
 )
 from softloco.integrate.runner import DivergenceError, coordinate_names, simulate
 from softloco.integrate.trajectory import Statistics, Trajectory
+from softloco.integrate.wingbeat import WingbeatControl
 
 __all__ = [
     "PD", "BasePD", "BeamLaw", "Constant", "CurvatureWave", "Damper", "DivergenceError",
     "Harmonic", "PolynomialEnvelope", "Spring", "Statistics", "Tabulated", "TabulatedEnvelope",
     "TabulatedStrainField", "TimeLaw", "TorqueLaw", "TorqueProfile", "Trajectory",
-    "UserMotion", "UserTorque", "coordinate_names", "simulate",
+    "UserMotion", "UserTorque", "WingbeatControl", "coordinate_names", "simulate",
 ]

@@ -202,7 +202,8 @@ def _start(system, settings, carry, samples, records):
     step, compute Radau's first Jacobian, write the samples at the start time."""
     t, nq, zs = carry.scalars[S_TIME], system.nq, controller_start(system)
     y = carry.y
-    q, dq, _, _ = joint_inputs(system, t, y[Q_START:Q_START + nq], y[Q_START + nq:zs], y[zs:],
+    q, dq, _, _ = joint_inputs(system, t, chart_pose(carry.anchor, y[0:6]), y[6:12],
+                               y[Q_START:Q_START + nq], y[Q_START + nq:zs], y[zs:],
                                np.empty(system.nc))
     y[Q_START:Q_START + nq] = q
     y[Q_START + nq:zs] = dq

@@ -374,6 +374,25 @@ class UserTorque(TorqueLaw):
         return _describe_callable(self)
 
 
+class MotionController:
+    """Base class of the controllers that modulate imposed motions from the base's state
+    (:class:`~softloco.integrate.wingbeat.WingbeatControl`), keyed by the reference body's
+    name in ``motions``.
+
+    A subclass gives :meth:`compile`: its compiled table, read by the integrator's kernels.
+    """
+
+    def compile(self, model, builder, motion_law, field):
+        """The compiled table; time laws and controller states are added to ``builder`` (a
+        ``_Builder``), ``motion_law`` (nv,) is the time law of each imposed coordinate (-1:
+        none); errors name ``field``."""
+        raise NotImplementedError
+
+    def describe(self):
+        """A JSON-serialisable description (kind and parameters), stored in result files."""
+        raise NotImplementedError
+
+
 class BeamLaw:
     """Base class of the laws imposing one strain component along a whole geometrically exact
     beam (:mod:`softloco.integrate.beam_laws`), keyed by the beam's name in ``motions``.
@@ -422,6 +441,9 @@ class LawTable(NamedTuple):
     base : BaseControl or None   the :class:`BasePD` controllers; None without any, so that
                                  the step loop compiles a specialisation without them (a
                                  branch merely present costs about 2 us per evaluation).
+    motion_control : tuple or None  the compiled :class:`MotionController` (a
+                                 :class:`~softloco.integrate.wingbeat.WingbeatTable`); None
+                                 without one (compiled away like ``base``).
     """
 
     law_kind: np.ndarray
@@ -435,6 +457,7 @@ class LawTable(NamedTuple):
     torque_law: np.ndarray
     torque_state: np.ndarray
     base: Any
+    motion_control: Any = None
 
 
 class BaseControl(NamedTuple):
@@ -616,7 +639,7 @@ class _Builder:
             weights[coordinates[0]] = row
         self.base_controllers.append((law, states, weights))
 
-    def table(self, motion_law):
+    def table(self, motion_law, motion_control=None):
         terms = self.terms
         return LawTable(
             np.array(self.law_kind, dtype=np.int64),
@@ -631,6 +654,7 @@ class _Builder:
             np.array([t[3] for t in terms], dtype=np.int64),
             np.array([t[4] for t in terms], dtype=np.int64).reshape(-1, 2),
             self.base_control(motion_law.size),
+            motion_control,
         )
 
 
@@ -664,6 +688,13 @@ def _motion_laws(model, key, laws, field):
         f"whole-beam law")]
 
 
+def _motion_controller(law, field):
+    if not isinstance(law, MotionController):
+        raise field_error(ModelError, field, law, "the reference body takes a motion "
+                          "controller (WingbeatControl) only: it has no joint coordinates")
+    return law
+
+
 def _beam_law(law, field):
     if not isinstance(law, BeamLaw):
         raise field_error(ModelError, field, law, "must be a whole-beam law (CurvatureWave, "
@@ -687,7 +718,8 @@ def compile_laws(model, motions=None, torques=None):
     """Compile ``motions`` and ``torques`` (dicts keyed by joint name or ``"joint[k]"``).
 
     ``motions[key]`` is a TimeLaw imposing the coordinates of ``key`` (``bo = 1``), or, keyed
-    by a geometrically exact beam's name, a whole-beam law (or a list of them);
+    by a geometrically exact beam's name, a whole-beam law (or a list of them), or, keyed by
+    the reference body's name, a :class:`MotionController` modulating imposed motions;
     ``torques[key]`` a torque law, a TimeLaw (torque profile), a number, or a list of them
     (summed), acting on torque-driven coordinates, and ``torques[base body name]`` a
     :class:`BasePD` (or a list). Returns :class:`CompiledLaws`.
@@ -696,8 +728,13 @@ def compile_laws(model, motions=None, torques=None):
     builder = _Builder()
     motion_law = np.full(model.nv, -1, dtype=np.int64)
     description = {"motions": {}, "torques": {}}
+    base, controller = model.body_names[0], None
     for key, law in motions.items():
         field = f"motions[{key!r}]"
+        if key == base:
+            controller = _motion_controller(law, field)
+            description["motions"][base] = law.describe()
+            continue
         for dof, coordinate_law in _motion_laws(model, key, law, field):
             motion_law[dof] = builder.time_law(coordinate_law, field)
         description["motions"][str(key)] = _jsonable(law) if not isinstance(law, list | tuple) \
@@ -712,7 +749,6 @@ def compile_laws(model, motions=None, torques=None):
         if imposed[start:start + dof].any() != imposed[start:start + dof].all():
             raise field_error(ModelError, "motions", list(motions),
                               f"joint {model.joint_name_of_body(j)!r} must be imposed as a whole")
-    base = model.body_names[0]
     for key, laws in torques.items():
         laws, field = _as_list(laws), f"torques[{key!r}]"
         if key == base:
@@ -721,8 +757,11 @@ def compile_laws(model, motions=None, torques=None):
         else:
             _joint_torques(builder, model, key, laws, imposed, field)
         description["torques"][str(key)] = [_jsonable(law) for law in laws]
-    return CompiledLaws(builder.table(motion_law), imposed, tuple(builder.python_laws),
-                        tuple(builder.python_torques), description, builder.states)
+    motion_control = None if controller is None else controller.compile(
+        model, builder, motion_law, f"motions[{base!r}]")
+    return CompiledLaws(builder.table(motion_law, motion_control), imposed,
+                        tuple(builder.python_laws), tuple(builder.python_torques), description,
+                        builder.states)
 
 
 def evaluate_python_laws(laws, t):

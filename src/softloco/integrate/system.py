@@ -14,7 +14,9 @@ block                   size     meaning
                                  outputs of the rate-limited actuators
                                  (:class:`~softloco.integrate.laws.PD` and
                                  :class:`~softloco.integrate.laws.BasePD` with ``ki`` or
-                                 ``rate_limit``), from 0 at t = 0
+                                 ``rate_limit``), and the integrals and servo states of a
+                                 :class:`~softloco.integrate.wingbeat.WingbeatControl`, from
+                                 0 at t = 0
 ======================  =======  ==========================================================
 
 The chart's ``anchor`` (4, 4) is the base pose at the start of the current step; ``theta`` is
@@ -53,6 +55,7 @@ from softloco.integrate.laws import (
     time_law_values,
     torque_law_values,
 )
+from softloco.integrate.wingbeat import modulate_motions
 from softloco.loads.interface import sum_loads
 from softloco.loads.points import evaluate_point_loads
 from softloco.spatial.action import compose_into
@@ -178,15 +181,35 @@ def _call_python_forces(t, poses, twists, base_pose, base_twist, q, dq):
     return wrench, added, extra, modal
 
 
+def _with_motion_control(control, laws, values, t, base_pose, base_twist, z, z_rate):
+    """Modulate the time-law ``values`` (L, 3) by the motion controller ``control`` (a
+    :class:`~softloco.integrate.wingbeat.WingbeatTable`) at the base pose and twist; writes the
+    rates of its states into ``z_rate``. Compiled through :func:`_with_motion_control_typed`."""
+
+
+@overload(_with_motion_control, inline="always")
+def _with_motion_control_typed(control, laws, values, t, base_pose, base_twist, z, z_rate):
+    """:func:`_with_motion_control` chosen by type: nothing is compiled in without a motion
+    controller (``control`` None), as for the base controllers."""
+    if isinstance(control, types.NoneType):
+        return lambda control, laws, values, t, base_pose, base_twist, z, z_rate: None
+
+    def apply(control, laws, values, t, base_pose, base_twist, z, z_rate):
+        modulate_motions(control, laws, values, t, base_pose, base_twist, z, z_rate)
+    return apply
+
+
 @numba.njit(cache=True)
-def joint_inputs(system, t, q, dq, z, z_rate):
-    """Joint state with imposed coordinates from their laws, imposed accelerations, torques at
-    the controller states ``z`` (nc,); writes the rates of the joint controllers' states into
-    ``z_rate`` (nc,)."""
+def joint_inputs(system, t, base_pose, base_twist, q, dq, z, z_rate):
+    """Joint state with imposed coordinates from their laws (modulated by a motion controller
+    at the base pose (4, 4) and twist (6,)), imposed accelerations, torques at the controller
+    states ``z`` (nc,); writes the rates of the joint controllers' states into ``z_rate``
+    (nc,)."""
     laws = system.laws
     python_values = _call_python_motions(t) if system.python_laws > 0 else np.empty((0, 3))
     values = np.empty((laws.law_kind.shape[0], 3))
     time_law_values(laws, python_values, t, values)
+    _with_motion_control(laws.motion_control, laws, values, t, base_pose, base_twist, z, z_rate)
     q_eff, dq_eff = q.copy(), dq.copy()
     ddq_imposed = np.empty(system.nv)
     apply_motions(laws, values, q_eff, dq_eff, ddq_imposed)
@@ -265,7 +288,8 @@ def evaluate(system, t, base_pose, base_twist, q, dq, z, z_rate, full_outputs):
     accelerations (nb, 6), poses (nb, 4, 4) (the wrenches and body accelerations only with
     ``full_outputs``). The next evaluation overwrites the views.
     """
-    q_eff, dq_eff, ddq_imposed, tau = joint_inputs(system, t, q, dq, z, z_rate)
+    q_eff, dq_eff, ddq_imposed, tau = joint_inputs(system, t, base_pose, base_twist, q, dq, z,
+                                                   z_rate)
     ws = system.workspace
     kinematics_pass(system.model, ws, base_pose, base_twist, q_eff, dq_eff)
     wrench, added, modal = _loads(system, t, base_pose, base_twist, q_eff, dq_eff, tau)

@@ -183,11 +183,54 @@ class FishRun:
     metrics: dict
 
 
+#: how close (relative) the body's dominant lateral frequency must be to the passage or the
+#: encounter frequency for the Karman gait's lock
+GAIT_LOCK_TOLERANCE = 0.15
+
+
+def karman_gait(p, time, nose, upstream):
+    """Whether the fish shows the Karman gait (Liao et al. 2003, Beal et al. 2006): its lateral
+    oscillation locked to the vortices and its nose held between the rows.
+
+    ``time`` (ns,) s, ``nose`` (ns, 3) m the nose's world positions, ``upstream`` its mean
+    upstream speed (m/s). The body's dominant lateral angular frequency (rad/s, of the nose's
+    y) is compared with the passage frequency ``omega_s`` and with the encounter frequency
+    ``2 pi (v_c + upstream) / L`` of a fish moving upstream through the street; locked when it
+    is within :data:`GAIT_LOCK_TOLERANCE` of either. The share of the lateral spectral power
+    within that band of ``omega_s`` (Hann window, 0 to 1) says how much of the motion is the
+    locked part. Between the rows: the nose's largest lateral excursion (m) below the rows'
+    ``D / 2``."""
+    y = nose[:, 1]
+    dominant = float(dominant_frequency(time, y))
+    encounter = 2 * math.pi * (p.vortex_speed + upstream) / p.spacing
+    t = np.linspace(time[0], time[-1], len(time))
+    x = np.interp(t, time, y)
+    x = (x - x.mean()) * np.hanning(len(x))
+    power = np.abs(np.fft.rfft(x, 16 * len(x))) ** 2
+    omega = 2 * math.pi * np.fft.rfftfreq(16 * len(x), t[1] - t[0])
+    band = np.abs(omega / p.passage_frequency - 1.0) <= GAIT_LOCK_TOLERANCE
+    locked = any(abs(dominant / f - 1.0) <= GAIT_LOCK_TOLERANCE
+                 for f in (p.passage_frequency, encounter))
+    wander = float(np.abs(y).max())
+    return {
+        "gait_lateral_frequency_rad_s": dominant,
+        "gait_encounter_frequency_rad_s": float(encounter),
+        "gait_frequency_ratio": dominant / p.passage_frequency,
+        "gait_power_share_at_passage": float(power[band].sum() / power[1:].sum())
+        if power[1:].sum() > 0 else math.nan,
+        "gait_locked": bool(locked),
+        "gait_nose_wander_m": wander,
+        "gait_row_half_gap_m": 0.5 * p.gap,
+        "gait_between_rows": bool(wander < 0.5 * p.gap),
+        "karman_gait": bool(locked and wander < 0.5 * p.gap),
+    }
+
+
 def metrics(p, trajectory, centre_line, vortices, settle=0.0):
     """Upstream speed of the nose (m/s, positive upstream = -x) over the run after ``settle``
     seconds, relative to the ground and to the street (whose vortices move downstream at v_c);
     lateral oscillation of the tail (half peak-to-peak, m) and its dominant angular frequency
-    against omega_s."""
+    against omega_s; in the street, the Karman-gait figures (:func:`karman_gait`)."""
     time = trajectory.time
     mask = time >= settle - 1e-12
     nose, tail = centre_line[:, 0], centre_line[:, -1]
@@ -205,6 +248,8 @@ def metrics(p, trajectory, centre_line, vortices, settle=0.0):
         "oscillation_frequency_rad_s": float(dominant_frequency(time[mask], tail[mask, 1]))
         if mask.sum() > 8 else math.nan,
         "passage_frequency_rad_s": float(p.passage_frequency),
+        **(karman_gait(p, time[mask], nose[mask], upstream) if vortices and mask.sum() > 8
+           else {}),
         "status": trajectory.status,
         "steps": int(trajectory.statistics.steps),
         "wall_time_s": float(trajectory.statistics.wall_time),
@@ -215,14 +260,15 @@ def metrics(p, trajectory, centre_line, vortices, settle=0.0):
 def run(parameters=None, duration=None, periods=5, vortices=True, segments=50, gauss_points=6,
         wake=True, flow_couple="derived", drag=False, friction_coefficient=0.01,
         form_coefficient=1.0, method="radau", rtol=1e-5, atol=1e-8, samples_per_period=40,
-        output=None, progress=None, overwrite=False):
+        output=None, progress=None, overwrite=False, lateral_offset=0.0):
     """Simulate the dead fish; returns a :class:`FishRun`.
 
     ``parameters``: a :class:`FishParameters` (default: the paper's with our surrogate profile);
     ``duration`` (s) defaults to ``periods`` vortex-passage periods (2 pi / omega_s = 0.437 s);
     ``vortices=False`` is the control run in the uniform stream; hydrodynamic options as
     :class:`ElongatedBodyHydrodynamics` and :class:`ResistiveDrag`; integrator, ``output`` and
-    ``overwrite`` options as :func:`softloco.simulate`.
+    ``overwrite`` options as :func:`softloco.simulate`; ``lateral_offset`` (m) starts the
+    fish that far off the centreline (world y), parallel to it.
     """
     p = FishParameters() if parameters is None else parameters
     if not isinstance(p, FishParameters):
@@ -232,7 +278,10 @@ def run(parameters=None, duration=None, periods=5, vortices=True, segments=50, g
     model = build_model(p, segments, gauss_points)
     flow = p.street(vortices)
     samples = max(2, int(round(duration / period * samples_per_period)) + 1)
-    trajectory = simulate(model, State.at_rest(model), duration, method=method, rtol=rtol,
+    pose = np.eye(4)
+    pose[1, 3] = as_number(lateral_offset, "lateral_offset", ModelError)
+    trajectory = simulate(model, State.at_rest(model, base_pose=pose), duration, method=method,
+                          rtol=rtol,
                           atol=atol, samples=samples,
                           loads=loads(p, flow, wake, flow_couple, drag, friction_coefficient,
                                       form_coefficient), progress=progress, output=output,
@@ -241,7 +290,7 @@ def run(parameters=None, duration=None, periods=5, vortices=True, segments=50, g
         "name": "dead-fish-kvs", "vortices": vortices, "segments": segments,
         "gauss_points": gauss_points, "wake": wake, "flow_couple": flow_couple, "drag": drag,
         "friction_coefficient": friction_coefficient, "form_coefficient": form_coefficient,
-        "parameters": asdict(p)}
+        "lateral_offset": lateral_offset, "parameters": asdict(p)}
     if output is not None:           # again, with the scenario's metadata
         trajectory.save(output)
     centre_line = body_positions(model, trajectory)

@@ -37,6 +37,7 @@ from softloco.errors import ModelError, field_error
 from softloco.integrate import Harmonic, simulate
 from softloco.loads.aerodynamics import QuasiSteadyAerodynamics
 from softloco.model import ModelBuilder, RevoluteJoint, RigidInertia, translation
+from softloco.scenarios.mav_control import hover_metrics
 from softloco.spatial.lie import exp_so3
 from softloco.state import State
 from softloco.validation import as_float_array, as_number
@@ -92,6 +93,18 @@ class MavParameters:
         lift). Calibration and what it does not reproduce: docs/reproduction.md."""
         return cls(name="calibrated", body_mass=0.86e-3, shear_modulus=0.8e6)
 
+    @classmethod
+    def controlled(cls):
+        """The MAV of the closed-loop hover (:mod:`softloco.scenarios.mav_control`): the
+        calibrated planform with a leading edge one eighth as dense (175 kg/m^3: the mass of a
+        thin-walled spar instead of a solid rod, 0.15 g per wing), a 3.0 g body, so that the
+        total mass stays the calibrated 3.32 g, and G = 1.0 MPa, so that the tip twist stays
+        about 40 deg at the stroke amplitude the hover settles on (about 56 deg). Lighter
+        wings on a heavier body rock it less (+-9 deg against +-30 deg), which keeps the lift
+        near its tethered value (docs/reproduction.md)."""
+        return cls(name="controlled", body_mass=3.0e-3, shear_modulus=1.0e6,
+                   edge_density=175.0)
+
     @property
     def period(self):
         """Stroke period, s."""
@@ -110,11 +123,13 @@ class MavParameters:
         as_float_array(self.initial_twist, (6,), "initial_twist", ModelError)
 
 
-PARAMETER_SETS = {"paper": MavParameters.paper, "calibrated": MavParameters.calibrated}
+PARAMETER_SETS = {"paper": MavParameters.paper, "calibrated": MavParameters.calibrated,
+                  "controlled": MavParameters.controlled}
 
 
 def parameter_set(name, **changes):
-    """The parameter set ``name`` ('paper' or 'calibrated') with ``changes`` applied."""
+    """The parameter set ``name`` ('paper', 'calibrated' or 'controlled') with ``changes``
+    applied."""
     if name not in PARAMETER_SETS:
         raise field_error(ModelError, "parameters", name, f"must be one of {sorted(PARAMETER_SETS)}")
     return replace(PARAMETER_SETS[name](), **changes)
@@ -239,7 +254,8 @@ def phase_lag(time, stroke, twist, frequency, start):
 @dataclass
 class MavRun:
     """A hovering run: the parameters, the model, the trajectory, the stroke and tip-twist
-    angles (ns, 2) rad per wing, and the metrics (:func:`metrics`)."""
+    angles (ns, 2) rad per wing, the metrics (:func:`metrics`) and the hover controller
+    (None: open loop)."""
 
     parameters: MavParameters
     model: object
@@ -247,6 +263,7 @@ class MavRun:
     stroke: np.ndarray
     twist: np.ndarray
     metrics: dict
+    control: object = None
 
 
 def metrics(p, model, trajectory, stroke, twist):
@@ -284,7 +301,7 @@ def metrics(p, model, trajectory, stroke, twist):
 def run(parameters="calibrated", duration=None, cycles=10, wing_model="ffa", segments=10,
         torsion_modes=1, coefficients="paper", rotational=False, added_mass=False, tethered=False,
         method="dopri5", rtol=1e-6, atol=1e-9, samples_per_cycle=40, output=None, progress=None,
-        overwrite=False):
+        overwrite=False, control=None):
     """Simulate the hovering MAV; returns a :class:`MavRun`.
 
     ``parameters``: 'paper', 'calibrated' or a :class:`MavParameters`; ``duration`` (s) defaults
@@ -293,7 +310,9 @@ def run(parameters="calibrated", duration=None, cycles=10, wing_model="ffa", seg
     :class:`QuasiSteadyAerodynamics`;
     ``tethered`` holds the body still at its initial pose (a force-balance experiment); integrator
     options as :func:`softloco.simulate`; ``output`` an HDF5 result file (written even if the
-    run diverges; ``overwrite`` as :func:`softloco.simulate`).
+    run diverges; ``overwrite`` as :func:`softloco.simulate`); ``control`` a
+    :class:`~softloco.scenarios.mav_control.HoverControl` flies the MAV under feedback through
+    its stroke (its figures join the metrics), None (the default) open loop, as the paper.
     """
     p = parameter_set(parameters) if isinstance(parameters, str) else parameters
     if not isinstance(p, MavParameters):
@@ -304,8 +323,11 @@ def run(parameters="calibrated", duration=None, cycles=10, wing_model="ffa", seg
     state = initial_state(model, p)
     if tethered:
         state = State(state.base_pose, np.zeros(6), state.q, state.dq)
+    motions = stroke_laws(p)
+    if control is not None:
+        motions[model.body_names[0]] = control.law(state.base_pose[:3, 3])
     trajectory = simulate(model, state, duration, method=method, rtol=rtol,
-                          atol=atol, samples=samples, motions=stroke_laws(p),
+                          atol=atol, samples=samples, motions=motions,
                           loads=aerodynamic_loads(p, coefficients, rotational, added_mass),
                           fixed_base=tethered, progress=progress, output=output,
                           overwrite=overwrite)
@@ -313,9 +335,16 @@ def run(parameters="calibrated", duration=None, cycles=10, wing_model="ffa", seg
                                        "segments": segments, "torsion_modes": torsion_modes,
                                        "coefficients": coefficients, "rotational": rotational,
                                        "tethered": tethered,
-                                       "added_mass": added_mass, "parameters": asdict(p)}
+                                       "added_mass": added_mass, "parameters": asdict(p),
+                                       "control": None if control is None
+                                       else control.describe()}
     stroke = np.column_stack([trajectory.q[:, model.joint_slice(s)][:, 0] for s in STROKES])
     twist = np.column_stack([tip_twist(model, trajectory, wing) for wing in WINGS])
     if output is not None:           # again, with the scenario's metadata
         trajectory.save(output)
-    return MavRun(p, model, trajectory, stroke, twist, metrics(p, model, trajectory, stroke, twist))
+    figures = metrics(p, model, trajectory, stroke, twist)
+    if control is not None:
+        figures.update(hover_metrics(p, control, trajectory, stroke, twist))
+        figures["judged_twist_phase_lag_deg"] = phase_lag(
+            trajectory.time, stroke[:, 0], twist[:, 0], p.frequency, figures["judged_from_s"])
+    return MavRun(p, model, trajectory, stroke, twist, figures, control)

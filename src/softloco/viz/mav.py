@@ -62,12 +62,64 @@ def plot_root_torques(run, path):
                       "internal torque [N m]", "reaction torques at the right wing root", path)
 
 
+def _cycle_means(time, value, period):
+    """Mid-cycle times and means of ``value`` over each whole stroke cycle."""
+    count = int(math.floor(time[-1] / period + 1e-9))
+    masks = [(time >= k * period - 1e-12) & (time <= (k + 1) * period + 1e-12)
+             for k in range(count)]
+    return np.array([(k + 0.5) * period for k in range(count)]), \
+        np.array([value[m].mean() for m in masks])
+
+
+def plot_hover(run, path):
+    """The controlled flight: pitch (deg, about s0) within each cycle and averaged over each
+    cycle against its set point; altitude (m) and its cycle means against the commanded
+    altitude; the stroke amplitude and offset the controller commands (right wing, deg)."""
+    from softloco.spatial.lie import log_so3
+
+    time, pose, period = run.trajectory.time, run.trajectory.base_pose, run.parameters.period
+    control, m = run.control, run.metrics
+    pitch = np.degrees([log_so3(g[:3, :3])[0] for g in pose])
+    altitude = pose[:, 2, 3]
+    fig, axes = plt.subplots(3, 1, figsize=(7, 8), sharex=True, constrained_layout=True)
+    axes[0].plot(time, pitch, lw=0.8, label="pitch (within the cycle)")
+    axes[0].plot(*_cycle_means(time, pitch, period), "o-", label="cycle mean")
+    axes[0].axhline(m["pitch_set_point_deg"], color="k", ls="--", lw=0.8, label="set point")
+    axes[0].set_ylabel("pitch [deg]")
+    axes[1].plot(time, altitude, lw=0.8, label="altitude")
+    axes[1].plot(*_cycle_means(time, altitude, period), "o-", label="cycle mean")
+    axes[1].plot(time, control.target_altitude(time, altitude[0]), "k--", lw=0.8,
+                 label="commanded")
+    axes[1].set_ylabel("Z0 [m]")
+    stroke = np.degrees(run.stroke[:, 0])
+    centres, offset = _cycle_means(time, stroke, period)
+    amplitude = [0.5 * np.ptp(stroke[(time >= c - period / 2) & (time <= c + period / 2)])
+                 for c in centres]
+    axes[2].plot(time, stroke, lw=0.6, label="stroke (right wing)")
+    axes[2].plot(centres, amplitude, "o-", label="cycle amplitude")
+    axes[2].plot(centres, offset, "s-", label="cycle offset")
+    axes[2].set_ylabel("stroke [deg]")
+    axes[2].set_xlabel("time [s]")
+    axes[0].axvspan(0.0, m["judged_from_s"], color="0.9", label="ramp and settling")
+    for ax in axes:
+        ax.legend(fontsize=7, loc="best")
+        ax.grid(alpha=0.3)
+    axes[0].set_title(f"MAV ({run.parameters.name} parameters) under the hover controller")
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path
+
+
 def write_figures(run, folder):
-    """All four figures into ``folder``; returns their paths."""
-    return [plot_angles(run, folder / "mav_angles.png"),
-            plot_position(run, folder / "mav_position.png"),
-            plot_forces(run, folder / "mav_forces.png"),
-            plot_root_torques(run, folder / "mav_root_torques.png")]
+    """All four figures into ``folder`` (and, under a hover controller, its figure); returns
+    their paths."""
+    paths = [plot_angles(run, folder / "mav_angles.png"),
+             plot_position(run, folder / "mav_position.png"),
+             plot_forces(run, folder / "mav_forces.png"),
+             plot_root_torques(run, folder / "mav_root_torques.png")]
+    if run.control is not None:
+        paths.append(plot_hover(run, folder / "mav_hover_control.png"))
+    return paths
 
 
 def _ellipse_outline(pose, a, b, n=40):
