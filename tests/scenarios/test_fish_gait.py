@@ -21,7 +21,7 @@ def test_oscillation_at_the_passage_frequency_between_the_rows_is_the_gait():
     most of the lateral power at omega_s, between the rows at +-35 mm: the Karman gait."""
     m = fish.karman_gait(P, TIME, nose(0.02 * np.sin(P.passage_frequency * TIME)), 0.0)
     assert m["gait_frequency_ratio"] == pytest.approx(1.0, abs=0.02)
-    assert m["gait_power_share_at_passage"] > 0.9
+    assert m["gait_power_share_at_passage"] > 0.99
     assert m["gait_nose_wander_m"] == pytest.approx(0.02, rel=1e-3)
     assert m["gait_locked"] and m["gait_between_rows"] and m["karman_gait"]
 

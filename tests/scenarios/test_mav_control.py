@@ -42,13 +42,15 @@ def test_commanded_climb_rises_as_fig_5b_without_tumbling():
 
 def test_zero_gains_fly_the_open_loop_run():
     """A controller with every gain 0 leaves the stroke as imposed: the same flight as the
-    open-loop run, to the integrators' round-off."""
+    open-loop run (its idle states change the adaptive steps, hence the tight tolerances),
+    to 1e-8 m and rad over 2 cycles."""
     zero = (0.0, 0.0, 0.0)
-    closed = mav.run("controlled", cycles=2, control=HoverControl(
-        altitude_gains=zero, pitch_gains=zero, roll_gains=zero)).trajectory
-    open_loop = mav.run("controlled", cycles=2).trajectory
-    assert np.abs(closed.base_pose - open_loop.base_pose).max() < 1e-9
-    assert np.abs(closed.q - open_loop.q).max() < 1e-9
+    tight = dict(cycles=2, rtol=1e-11, atol=1e-13)
+    closed = mav.run("controlled", control=HoverControl(
+        altitude_gains=zero, pitch_gains=zero, roll_gains=zero), **tight).trajectory
+    open_loop = mav.run("controlled", **tight).trajectory
+    assert np.abs(closed.base_pose - open_loop.base_pose).max() < 1e-8
+    assert np.abs(closed.q - open_loop.q).max() < 1e-8
 
 
 def test_bad_controller_settings_name_the_field():

@@ -273,8 +273,11 @@ class PD(TorqueLaw):
 
 def _six(value, field, minimum=None):
     """A number or 6 numbers as a (6,) float array (>= ``minimum`` if given, inf allowed then)."""
-    array = np.broadcast_to(np.asarray(value, dtype=float), (6,)).copy() \
-        if np.ndim(value) == 0 or np.shape(value) == (6,) else None
+    try:                                  # text or ragged input: refused below, by name
+        array = np.broadcast_to(np.asarray(value, dtype=float), (6,)).copy() \
+            if np.ndim(value) == 0 or np.shape(value) == (6,) else None
+    except (TypeError, ValueError):
+        array = None
     finite = array is not None and (np.all(np.isfinite(array)) if minimum is None
                                     else not np.any(np.isnan(array)))
     if not finite or (minimum is not None and np.any(array <= minimum)):

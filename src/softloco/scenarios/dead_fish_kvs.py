@@ -198,8 +198,9 @@ def karman_gait(p, time, nose, upstream):
     ``2 pi (v_c + upstream) / L`` of a fish moving upstream through the street; locked when it
     is within :data:`GAIT_LOCK_TOLERANCE` of either. The share of the lateral spectral power
     within that band of ``omega_s`` (Hann window, 0 to 1) says how much of the motion is the
-    locked part. Between the rows: the nose's largest lateral excursion (m) below the rows'
-    ``D / 2``."""
+    locked part (the band widened to the window's main lobe, 2 bins, when that is wider: a
+    pure tone at ``omega_s`` then scores about 1). Between the rows: the nose's largest
+    lateral excursion (m) below the rows' ``D / 2``."""
     y = nose[:, 1]
     dominant = float(dominant_frequency(time, y))
     encounter = 2 * math.pi * (p.vortex_speed + upstream) / p.spacing
@@ -208,7 +209,9 @@ def karman_gait(p, time, nose, upstream):
     x = (x - x.mean()) * np.hanning(len(x))
     power = np.abs(np.fft.rfft(x, 16 * len(x))) ** 2
     omega = 2 * math.pi * np.fft.rfftfreq(16 * len(x), t[1] - t[0])
-    band = np.abs(omega / p.passage_frequency - 1.0) <= GAIT_LOCK_TOLERANCE
+    # the band: the lock tolerance, or the Hann window's main lobe (2 bins) on a short run
+    half_width = max(GAIT_LOCK_TOLERANCE * p.passage_frequency, 4 * math.pi / (t[-1] - t[0]))
+    band = np.abs(omega - p.passage_frequency) <= half_width
     locked = any(abs(dominant / f - 1.0) <= GAIT_LOCK_TOLERANCE
                  for f in (p.passage_frequency, encounter))
     wander = float(np.abs(y).max())
