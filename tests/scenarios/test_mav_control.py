@@ -11,6 +11,7 @@ from softloco.cli import main
 from softloco.errors import ModelError
 from softloco.scenarios import mav_hovering as mav
 from softloco.scenarios.mav_control import HoverControl, headline
+from softloco.spatial.lie import log_so3
 
 
 def test_hover_holds_pitch_and_altitude_over_twenty_cycles():
@@ -38,6 +39,25 @@ def test_commanded_climb_rises_as_fig_5b_without_tumbling():
     m = mav.run("controlled", cycles=10, control=HoverControl(climb=0.1)).metrics
     assert m["rise_at_0.4s_m"] == pytest.approx(0.1, abs=0.02)
     assert m["max_pitch_deviation_deg"] < 60.0
+
+
+def _cycle_mean_roll_deg(run):
+    """Cycle means (deg) of the roll, the base's rotation about n0."""
+    time, period = run.trajectory.time, run.parameters.period
+    roll = np.degrees([log_so3(g[:3, :3])[1] for g in run.trajectory.base_pose])
+    return np.array([roll[(time >= k * period) & (time < (k + 1) * period)].mean()
+                     for k in range(int(round(time[-1] / period)))])
+
+
+def test_roll_feedback_catches_a_roll_kick():
+    """The paper's initial state plus a roll rate of 0.5 rad/s about n0, 15 cycles: without
+    roll feedback (left-right amplitude difference) the MAV rolls away (beyond 10 deg), with
+    it the cycle-mean roll stays within 2 deg."""
+    p = mav.parameter_set("controlled", initial_twist=(0.0, 0.0, 0.0245, 0.024, 0.5, 0.0))
+    held = mav.run(p, cycles=15, control=HoverControl())
+    free = mav.run(p, cycles=15, control=HoverControl(roll_gains=(0.0, 0.0, 0.0)))
+    assert np.abs(_cycle_mean_roll_deg(held)).max() < 2.0
+    assert np.abs(_cycle_mean_roll_deg(free)).max() > 10.0
 
 
 def test_zero_gains_fly_the_open_loop_run():
