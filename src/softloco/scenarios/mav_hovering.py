@@ -17,6 +17,8 @@ Two parameter sets (docs/physics.md#mav-parameters): :meth:`MavParameters.paper`
 wings barely twist (about 1.5 deg with G = 30 MPa) and whose weight (0.108 N) exceeds any lift
 the model can give (0.043 N); and :meth:`MavParameters.calibrated`, softer and lighter, which
 reproduces the paper's twist and lift (Figs 5a, 6) but not its climb (docs/reproduction.md).
+A third, :meth:`MavParameters.controlled`, is the variant that hovers under the hover
+controller of :mod:`softloco.scenarios.mav_control` (``run(..., control=HoverControl())``).
 """
 
 import math
