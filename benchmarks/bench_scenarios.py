@@ -179,7 +179,8 @@ def main():
     args = parser.parse_args()
     bench_fish(0.1 if args.quick else 1.0, rtol=1e-5)
     bench_mav(1 if args.quick else 10, rtol=1e-6)
-    bench_controlled_mav(1 if args.quick else 10, rtol=1e-6)
+    for rtol in (1e-6, 1e-5):          # the command line's default, and the goal's tolerance
+        bench_controlled_mav(1 if args.quick else 10, rtol=rtol)
 
 
 if __name__ == "__main__":
