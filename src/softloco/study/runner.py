@@ -1,0 +1,105 @@
+"""``run_study``: a study file's cases run on a cluster, recorded, summarized and plotted."""
+
+import sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from softloco.study.designs import Case, cases, target_values
+from softloco.study.engine import Cluster, run_cases, warm
+from softloco.study.optimize import calibrate, evaluations
+from softloco.study.records import Store
+from softloco.study.spec import Study, load_study
+from softloco.study.targets import check_first_values
+
+
+@dataclass
+class StudyResult:
+    """What :func:`run_study` did: the ``study``, its output folder ``out``, the ``records``
+    {case id: record}, the number of cases ``run`` now (the others were on disk), the
+    cluster's ``startup_s`` and the ``warmup_s`` (s), the ``figures`` written and, for an
+    optimisation, SciPy's ``optimum`` (with ``best_case`` and ``best_values``)."""
+
+    study: Study
+    out: Path
+    records: dict
+    run: int = 0
+    startup_s: float = 0.0
+    warmup_s: float = 0.0
+    figures: list = field(default_factory=list)
+    optimum: object = None
+
+    @property
+    def summary(self):
+        return self.out / "summary.csv"
+
+    def count(self, status):
+        return sum(record["status"] == status for record in self.records.values())
+
+
+def run_study(study, out=None, scheduler=None, workers=None, rerun_failed=False, progress=True,
+              cache_dir=None, client=None, figures=True):
+    """Run the study ``study`` (a :class:`Study` or a study file's path) into the folder
+    ``out`` (default ``out/<name>``): the cases not yet recorded there (and the failed ones
+    with ``rerun_failed``) on the cluster at ``scheduler`` (an address), or on the dask
+    ``client``, or on a new LocalCluster of ``workers`` processes (one per core by default;
+    ``cache_dir`` their ``NUMBA_CACHE_DIR``). ``progress`` shows a bar on stderr;
+    ``figures`` writes the summary figures. Returns a :class:`StudyResult`; raises
+    :class:`~softloco.study.engine.StudyInterrupted` on Ctrl-C (rerun to resume)."""
+    study = load_study(study) if not isinstance(study, Study) else study
+    check_first_values(study)
+    store = Store(study, out or Path("out") / study.name)
+    result = StudyResult(study, store.out, store.records)
+    planned = cases(study) if study.design != "optimize" else []
+    todo = [case for case in planned if not store.finished(case, rerun_failed)]
+    total = len(planned) if planned else evaluations(study)
+    if planned and not todo:
+        store.write_summary()
+    else:
+        _run(study, store, result, todo, total, progress,
+             dict(scheduler=scheduler, workers=workers, cache_dir=cache_dir,
+                  client=client), rerun_failed)
+    if figures:
+        from softloco.study.figures import write_figures
+
+        result.figures = write_figures(study, store)
+    return result
+
+
+def _first_values(study, todo):
+    if todo:
+        return target_values(study, todo[0].values)
+    return target_values(study, {p.name: p.from_unit(0.5) for p in study.parameters})
+
+
+def _run(study, store, result, todo, total, progress, cluster_options, rerun_failed):
+    """Warm up here, start the cluster, warm its workers, run the cases (or the
+    optimisation)."""
+    from tqdm import tqdm
+
+    start = time.perf_counter()
+    names = warm(study.target, _first_values(study, todo))
+    unknown = [name for name in study.collect if name not in names]
+    if unknown:
+        raise study.error("metrics", "collect", unknown[0],
+                          f"not a metric of the target; its metrics: {names}")
+    client_warmup = time.perf_counter() - start
+    done = len(store.records) if study.design != "optimize" else 0
+    with Cluster(**cluster_options) as cluster:
+        result.startup_s = cluster.startup_s
+        start = time.perf_counter()
+        cluster.warm(study.target, _first_values(study, todo))
+        result.warmup_s = client_warmup + time.perf_counter() - start
+        bar = tqdm(total=total, initial=min(done, total), unit="case", file=sys.stderr,
+                   disable=not progress, desc=study.name, dynamic_ncols=True)
+
+        def run_batch(batch: list[Case]):
+            result.run += len(batch)
+            if batch:
+                run_cases(cluster, study, store, batch, bar, total)
+
+        with bar:
+            if study.design == "optimize":
+                result.optimum = calibrate(study, store, run_batch, rerun_failed)
+            else:
+                run_batch(todo)
