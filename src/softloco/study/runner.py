@@ -66,10 +66,18 @@ def run_study(study, out=None, scheduler=None, workers=None, rerun_failed=False,
     return result
 
 
-def _first_values(study, todo):
-    if todo:
-        return target_values(study, todo[0].values)
-    return target_values(study, {p.name: p.from_unit(0.5) for p in study.parameters})
+def _warm_here(study, todo):
+    """Warm up in this process on the first of the cases ``todo`` (the optimisation: the
+    middle of the ranges) that runs; its {path: value} and metric names, (None, None) if
+    none of the first three runs (they will fail as cases)."""
+    candidates = [case.values for case in todo[:3]] or [
+        {p.name: p.from_unit(0.5) for p in study.parameters}]
+    for values in candidates:
+        try:
+            return target_values(study, values), warm(study.target, target_values(study, values))
+        except Exception:      # noqa: BLE001 (the case itself will be recorded as failed)
+            continue
+    return None, None
 
 
 def _run(study, store, result, todo, total, progress, cluster_options, rerun_failed):
@@ -78,8 +86,8 @@ def _run(study, store, result, todo, total, progress, cluster_options, rerun_fai
     from tqdm import tqdm
 
     start = time.perf_counter()
-    names = warm(study.target, _first_values(study, todo))
-    unknown = [name for name in study.collect if name not in names]
+    values, names = _warm_here(study, todo)
+    unknown = [name for name in study.collect if names is not None and name not in names]
     if unknown:
         raise study.error("metrics", "collect", unknown[0],
                           f"not a metric of the target; its metrics: {names}")
@@ -88,7 +96,8 @@ def _run(study, store, result, todo, total, progress, cluster_options, rerun_fai
     with Cluster(**cluster_options) as cluster:
         result.startup_s = cluster.startup_s
         start = time.perf_counter()
-        cluster.warm(study.target, _first_values(study, todo))
+        if values is not None:
+            cluster.warm(study.target, values)
         result.warmup_s = client_warmup + time.perf_counter() - start
         bar = tqdm(total=total, initial=min(done, total), unit="case", file=sys.stderr,
                    disable=not progress, desc=study.name, dynamic_ncols=True)
