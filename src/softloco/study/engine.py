@@ -142,7 +142,7 @@ def run_cases(cluster, study, store, todo, progress, total):
     from distributed import as_completed
 
     client = cluster.client
-    target = client.scatter(study.target, broadcast=True)
+    target = client.scatter(study.target, broadcast=True, hash=False)
     futures = {}
     for case in todo:
         future = client.submit(execute, target, target_values(study, case.values),

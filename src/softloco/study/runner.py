@@ -10,7 +10,6 @@ from softloco.study.engine import Cluster, run_cases, warm
 from softloco.study.optimize import calibrate, evaluations
 from softloco.study.records import Store
 from softloco.study.spec import Study, load_study
-from softloco.study.targets import check_first_values
 
 
 @dataclass
@@ -47,7 +46,6 @@ def run_study(study, out=None, scheduler=None, workers=None, rerun_failed=False,
     ``figures`` writes the summary figures. Returns a :class:`StudyResult`; raises
     :class:`~softloco.study.engine.StudyInterrupted` on Ctrl-C (rerun to resume)."""
     study = load_study(study) if not isinstance(study, Study) else study
-    check_first_values(study)
     store = Store(study, out or Path("out") / study.name)
     result = StudyResult(study, store.out, store.records)
     planned = cases(study) if study.design != "optimize" else []

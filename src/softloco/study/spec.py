@@ -153,7 +153,7 @@ class _Reader:
         return value
 
     def read(self, document, text):
-        from softloco.study.targets import make_target
+        from softloco.study.targets import check_first_values, make_target
 
         self.table(document, "", "")
         if document.get("format", FORMAT) != FORMAT:
@@ -173,6 +173,7 @@ class _Reader:
             optimize=self.optimize(document.get("optimize"), kind),
             table=self.columns(document.get("table", {"columns": []}), parameters))
         self.check_design(study)
+        check_first_values(study)
         return study
 
     def parameters(self, tables, target):
