@@ -1,6 +1,8 @@
 """``softloco study STUDY.toml``: the command line of parameter studies (docs/studies.md)."""
 
 import sys
+from importlib import resources
+from pathlib import Path
 
 
 def add_study_command(commands):
@@ -11,7 +13,9 @@ def add_study_command(commands):
                     "(one single-threaded worker per core) or on an existing one; each case's "
                     "result file and metrics are written as it finishes, into OUT/cases and "
                     "OUT/summary.csv; running the study again skips the finished cases.")
-    study.add_argument("file", help="the study file (TOML)")
+    study.add_argument("file", help="the study file (TOML); a shipped one by its name: "
+                                    "mav-calibration.toml, mav-g-scan.toml, "
+                                    "dead-fish-sensitivity.toml")
     study.add_argument("--out", default=None, help="output folder (default out/<study name>)")
     study.add_argument("--scheduler", default=None,
                        help="address of an existing dask scheduler, e.g. tcp://host:8786")
@@ -29,6 +33,24 @@ def add_study_command(commands):
     study.set_defaults(handler=run_command)
 
 
+def shipped_studies():
+    """{name: path} of the study files shipped with softloco (next to this module, in
+    ``files/``): the MAV calibration, the MAV's G scan, the dead fish's sensitivity."""
+    folder = resources.files("softloco.study") / "files"
+    return {entry.name.removesuffix(".toml"): entry for entry in folder.iterdir()
+            if entry.name.endswith(".toml")}
+
+
+def study_file(name):
+    """The path ``name``, or else the shipped study file of that name (``mav-g-scan.toml``)."""
+    path = Path(name)
+    shipped = shipped_studies().get(path.name.removesuffix(".toml"))
+    if not path.exists() and path.parent == Path(".") and shipped is not None:
+        print(f"softloco: reading the shipped study file {shipped}")
+        return Path(str(shipped))
+    return path
+
+
 def run_command(args):
     """Run the study of ``args``; exit code 0 if every case is done, 1 if some failed, 130 if
     interrupted."""
@@ -41,7 +63,7 @@ def run_command(args):
     if args.workers is not None and args.workers < 1:
         raise field_error(StudyError, "--workers", args.workers, "must be >= 1")
     try:
-        result = run_study(args.file, out=args.out, scheduler=args.scheduler,
+        result = run_study(study_file(args.file), out=args.out, scheduler=args.scheduler,
                            workers=args.workers, rerun_failed=args.rerun_failed,
                            progress=not args.no_progress, cache_dir=args.cache_dir,
                            figures=not args.no_plots)

@@ -35,7 +35,8 @@ KEYS = {
     "optimize": {"method": ((str,), False), "targets": ((dict,), True),
                  "scales": ((dict,), False), "maxiter": ((int,), False),
                  "popsize": ((int,), False), "seed": ((int,), False), "tol": (_NUMBER, False)},
-    "table": {"document": ((str,), False), "columns": ((list,), True)},
+    "table": {"document": ((str,), False), "columns": ((list,), True),
+              "footer": ((list,), False)},
 }
 
 

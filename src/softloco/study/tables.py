@@ -2,7 +2,8 @@
 
 The study file's ``[table]`` lists the columns: ``value`` (``"label"``, a parameter's name or
 a metric's), ``header``, ``format`` (a Python format spec, ``.4g`` by default) and ``scale``
-(a factor applied first, e.g. 1e-6 for MPa). :func:`update_document` replaces what lies
+(a factor applied first, e.g. 1e-6 for MPa); ``footer`` lines (rows not from the study) end
+the table. :func:`update_document` replaces what lies
 between ``<!-- study:NAME begin -->`` and ``<!-- study:NAME end -->`` in the document and
 nothing else.
 """
@@ -38,7 +39,7 @@ def table(study, rows):
                          len(columns) - 1)
             cells[first:] = [f"failed ({row['error']})"] + [""] * (len(columns) - first - 1)
         lines.append("| " + " | ".join(cells) + " |")
-    return lines
+    return lines + [str(line) for line in study.table.get("footer", [])]
 
 
 def update_document(study, summary, document=None):
