@@ -135,3 +135,11 @@ def test_the_command_refuses_a_bad_worker_count(tmp_path, workers, capsys):
     study = write_study(tmp_path, GRID.format(duration=0.1))
     assert main(["study", str(study), "--workers", str(workers)]) == 2
     assert "--workers = 0" in capsys.readouterr().err
+
+
+def test_a_study_runs_on_an_existing_scheduler_by_its_address(tmp_path, cluster):
+    study = write_study(tmp_path, GRID.format(duration=0.1).replace(
+        "values = [0.1, 0.2, 0.3, 0.4]", "values = [0.1]"))
+    result = run_study(study, out=tmp_path / "out", progress=False, figures=False,
+                       scheduler=cluster.cluster.scheduler_address)
+    assert result.count("done") == 2 and cluster.count() == 2     # the cluster is still up

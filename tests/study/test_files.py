@@ -137,3 +137,12 @@ def test_the_table_replaces_only_its_marked_region(tmp_path):
     document.write_text("no markers\n")
     with pytest.raises(StudyError, match="needs one"):
         update_document(study, summary, document)
+
+
+def test_an_unknown_metric_is_refused_before_any_case(tmp_path):
+    from softloco.study import run_study
+
+    path = write_study(tmp_path, BASE.replace('"steps"]', '"stepz"]'))
+    with pytest.raises(StudyError, match=r"\[metrics\] collect = 'stepz': not a metric"):
+        run_study(path, out=tmp_path / "out", progress=False)
+    assert not list((tmp_path / "out" / "cases").iterdir())
