@@ -10,11 +10,14 @@ included. Measured:
 2. the same cases as a study on a LocalCluster of 1 worker, then of 2: cases per second, and
    their ratio (goal: at least 1.8 on 2 cores);
 3. the engine's overhead per case: (study with 1 worker - plain loop) / plain loop (goal:
-   under 5% for cases of 1 s);
-4. the start-up of a 2-worker LocalCluster and the warm-up of its workers (the kernels are
+   under 5% for cases of 1 s); and, from the 1-worker study alone, its wall time minus the
+   time the cases report for their own runs (submission, transfer, records, summary), which
+   the machine's load affects far less than a difference of two runs;
+4. the start-up of a LocalCluster and the warm-up of its workers (the kernels are
    already compiled: loading the on-disk cache), and of this process's warm-up.
 
-The machine's other load moves these figures: they are indications, not tests.
+Each measurement is the best of ``--rounds`` rounds (2). The machine's other load (its load
+average is printed) moves these figures: they are indications, not tests.
 
 Usage::
 
@@ -23,6 +26,7 @@ Usage::
 """
 
 import argparse
+import os
 import tempfile
 import time
 from pathlib import Path
@@ -81,29 +85,43 @@ def _seconds_per_case(folder):
     return 1.0 / (time.perf_counter() - start)
 
 
-def _plain_loop(study, folder):
-    start = time.perf_counter()
-    for case in cases(study):
-        study.target.run(target_values(study, case.values), str(folder / f"{case.id}.h5"))
-    return time.perf_counter() - start
+def _plain_loop(study, folder, rounds):
+    """The best wall time (s) over ``rounds`` of the cases run one after the other here."""
+    best = float("inf")
+    for _ in range(rounds):
+        start = time.perf_counter()
+        for case in cases(study):
+            study.target.run(target_values(study, case.values), str(folder / f"{case.id}.h5"))
+        best = min(best, time.perf_counter() - start)
+    return best
 
 
-def _study(study, folder, workers):
-    """(start-up s, warm-up s, wall s of the cases) of the study on ``workers`` workers."""
-    store = Store(study, folder / f"study-{workers}")
+def _study(study, folder, workers, rounds):
+    """(start-up s, warm-up s, best wall s over ``rounds`` of the cases, the engine's time
+    per case outside the cases' own runs in that round) of the study on ``workers``
+    workers."""
     todo = cases(study)
     with Cluster(workers=workers) as cluster:
         start = time.perf_counter()
         cluster.warm(study.target, target_values(study, todo[0].values))
         warmup = time.perf_counter() - start
-        start = time.perf_counter()
-        run_cases(cluster, study, store, todo, None, len(todo))
-        return cluster.startup_s, warmup, time.perf_counter() - start
+        best, outside = float("inf"), None
+        for k in range(rounds):
+            store = Store(study, folder / f"study-{workers}-{k}")
+            start = time.perf_counter()
+            run_cases(cluster, study, store, todo, None, len(todo))
+            wall = time.perf_counter() - start
+            if wall < best:
+                inside = sum(r["elapsed_s"] for r in store.records.values()) / workers
+                best, outside = wall, (wall - inside) / len(todo)
+        return cluster.startup_s, warmup, best, outside
 
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="4 cases of about 0.1 s")
+    parser.add_argument("--rounds", type=int, default=2,
+                        help="rounds of each measurement, the best kept (default 2)")
     args = parser.parse_args()
     count, wall = (4, 0.1) if args.quick else (8, 1.0)
     with tempfile.TemporaryDirectory() as name:
@@ -113,16 +131,20 @@ def main():
         here_warmup = time.perf_counter() - start
         (folder / "study.toml").write_text(STUDY.format(duration=duration, count=count))
         study = load_study(folder / "study.toml")
-        loop = _plain_loop(study, folder)
-        startup1, warmup1, one = _study(study, folder, 1)
-        startup2, warmup2, two = _study(study, folder, 2)
+        loop = _plain_loop(study, folder, args.rounds)
+        startup1, warmup1, one, outside = _study(study, folder, 1, args.rounds)
+        startup2, warmup2, two, _ = _study(study, folder, 2, args.rounds)
     print(f"study engine: {count} cases of {loop / count:.3f} s each (plain loop), "
-          f"{duration:.3g} s simulated by RK4 each")
+          f"{duration:.3g} s simulated by RK4 each; best of {args.rounds} rounds; load "
+          f"average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores")
     print(f"  throughput   1 worker : {count / one:6.3f} cases/s")
     print(f"  throughput   2 workers: {count / two:6.3f} cases/s")
     print(f"  ratio 2 / 1 workers   : {one / two:6.2f}   (goal >= 1.8)")
     print(f"  overhead per case     : {100 * (one - loop) / loop:+6.1f} %  of the plain loop "
           f"(1 worker; goal < 5% for 1 s cases)")
+    print(f"  engine time per case  : {1e3 * outside:6.1f} ms outside the case's own run "
+          f"({100 * outside * count / one:.1f} % of the 1-worker study; same run, so the "
+          "load cancels)")
     print(f"  cluster start-up      : {startup1:6.2f} s (1 worker), {startup2:.2f} s "
           "(2 workers)")
     print(f"  warm-up               : {warmup1:6.2f} s (1 worker), {warmup2:.2f} s (2 workers),"

@@ -55,7 +55,10 @@ def execute(target, values, output):
 
 
 def warm(target, values):
-    """A very short run of ``target`` (compiles or loads the kernels); its metric names."""
+    """A very short run of ``target`` (compiles or loads the kernels; imports what writing a
+    result file needs); its metric names."""
+    import softloco.io.results  # noqa: F401 (h5py: the first case's file costs no import)
+
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         return target.warm(values)

@@ -68,9 +68,10 @@ def _cell(value):
 
 
 def _set(document, keys, value):
-    """Set ``value`` at ``keys`` of the nested dicts and lists ``document``."""
+    """Set ``value`` at ``keys`` of the nested dicts and lists ``document`` (absent tables on
+    the way added)."""
     for key in keys[:-1]:
-        document = document[key]
+        document = document.setdefault(key, {}) if isinstance(document, dict) else document[key]
     document[keys[-1]] = value
 
 
@@ -87,23 +88,20 @@ class ModelFileTarget:
     options: dict
 
     def check_path(self, path, error, table, key="path"):
-        """Refuse a malformed path or one whose tables do not exist in the file (the last key
-        may be absent from its table: the model file's own checks then judge it)."""
+        """Refuse a malformed path, or an index into what is not an array of that length.
+        Keys absent from the file are tables or keys to add: the model file's own checks
+        judge them when the first value is built (:func:`check_first_values`)."""
         keys = parse_path(path)
         if keys is None:
             raise error(table, key, path, "is not a path (keys separated by dots, indices in "
                                           "brackets, keys with dots quoted)")
         node = self.document
-        for depth, item in enumerate(keys):
-            last = depth == len(keys) - 1
-            if isinstance(item, int):
-                if not isinstance(node, list) or item >= len(node):
-                    raise error(table, key, path, f"no item [{item}] there in {self.source}")
-            elif not isinstance(node, dict) or (item not in node and not last):
-                known = list(node) if isinstance(node, dict) else []
-                raise error(table, key, path, f"no table or key {item!r} there in "
-                                              f"{self.source}{suggestion(item, known)}")
-            elif item not in node:
+        for item in keys:
+            if isinstance(item, int) and (not isinstance(node, list) or item >= len(node)):
+                raise error(table, key, path, f"no item [{item}] there in {self.source}")
+            if isinstance(item, str) and not isinstance(node, dict):
+                raise error(table, key, path, f"{item!r}: not in a table in {self.source}")
+            if isinstance(item, str) and item not in node:
                 return
             node = node[item]
 
