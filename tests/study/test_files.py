@@ -148,3 +148,24 @@ def test_an_unknown_metric_is_refused_before_any_case(tmp_path):
     with pytest.raises(StudyError, match=r"\[metrics\] collect = 'stepz': not a metric"):
         run_study(path, out=tmp_path / "out", progress=False)
     assert not list((tmp_path / "out" / "cases").iterdir())
+
+
+def test_the_shipped_studies_load_and_their_tables_have_markers():
+    from pathlib import Path
+
+    from softloco.study.cli import shipped_studies
+
+    files = shipped_studies()
+    counts = {name: len(cases(load_study(Path(str(path))))) for name, path in files.items()}
+    assert counts == {"mav-calibration": 9, "mav-g-scan": 5, "dead-fish-sensitivity": 16}
+    document = (Path(__file__).parents[2] / "docs" / "reproduction.md").read_text()
+    for name in files:
+        begin, end = markers(name)
+        assert document.count(begin) == 1 and document.index(begin) < document.index(end)
+
+
+def test_an_unreachable_scheduler_is_an_error_naming_it(tmp_path):
+    from softloco.study.engine import Cluster
+
+    with pytest.raises(StudyError, match=r"scheduler = 'tcp://127.0.0.1:9': cannot connect"):
+        Cluster(scheduler="tcp://127.0.0.1:9", timeout_s=1.0).__enter__()

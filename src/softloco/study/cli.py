@@ -70,6 +70,9 @@ def run_command(args):
     except StudyInterrupted as stop:
         print(f"softloco: {stop}", file=sys.stderr)
         return 130
+    except KeyboardInterrupt:            # before the cases: while starting or warming up
+        print("softloco: interrupted before any case ran", file=sys.stderr)
+        return 130
     print(f"{result.study.name}: {result.count('done')} done, {result.count('failed')} failed "
           f"({result.run} run now); summary {result.summary}")
     if result.optimum is not None:

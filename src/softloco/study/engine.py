@@ -24,7 +24,9 @@ import time
 import traceback
 import warnings
 
+from softloco.errors import field_error
 from softloco.study.designs import target_values
+from softloco.study.spec import StudyError
 
 
 class StudyInterrupted(Exception):  # noqa: N818 (a stop asked for, not an error)
@@ -75,10 +77,13 @@ class Cluster:
     """A dask client for a study: on ``scheduler`` (an address) or on a new LocalCluster of
     ``workers`` single-threaded processes (default: one per core), its workers given
     ``NUMBA_CACHE_DIR = cache_dir`` when set; or the given ``client``. A context
-    manager: closes what it started. ``startup_s`` is the time it took to start."""
+    manager: closes what it started. ``startup_s`` is the time it took to start;
+    ``timeout_s`` bounds the connection to ``scheduler``."""
 
-    def __init__(self, scheduler=None, workers=None, cache_dir=None, client=None):
+    def __init__(self, scheduler=None, workers=None, cache_dir=None, client=None,
+                 timeout_s=20.0):
         self.scheduler, self.workers = scheduler, workers or os.cpu_count() or 1
+        self.timeout_s = timeout_s
         self.cache_dir, self.client, self.cluster = cache_dir, client, None
         self.owned = client is None
         self.startup_s = 0.0
@@ -91,7 +96,11 @@ class Cluster:
 
         start = time.perf_counter()
         if self.scheduler:
-            self.client = Client(self.scheduler)
+            try:
+                self.client = Client(self.scheduler, timeout=self.timeout_s)
+            except (OSError, TimeoutError, ValueError) as error:
+                raise field_error(StudyError, "scheduler", self.scheduler,
+                                  f"cannot connect to a dask scheduler there ({error})") from None
         else:
             env = {"NUMBA_CACHE_DIR": str(self.cache_dir)} if self.cache_dir else {}
             # the worker processes start with Ctrl-C ignored (they inherit it): the client
