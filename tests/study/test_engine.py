@@ -143,3 +143,17 @@ def test_a_study_runs_on_an_existing_scheduler_by_its_address(tmp_path, cluster)
     result = run_study(study, out=tmp_path / "out", progress=False, figures=False,
                        scheduler=cluster.cluster.scheduler_address)
     assert result.count("done") == 2 and cluster.count() == 2     # the cluster is still up
+
+
+def _cache_folder():
+    """The worker's NUMBA_CACHE_DIR (read there: ``os.environ.get`` would pickle the
+    client's environment)."""
+    return os.environ.get("NUMBA_CACHE_DIR")
+
+
+def test_the_cache_folder_reaches_the_local_workers(tmp_path):
+    from softloco.study.engine import Cluster
+
+    with Cluster(workers=1, cache_dir=tmp_path / "kernels") as started:
+        seen = started.client.run(_cache_folder)
+    assert list(seen.values()) == [str(tmp_path / "kernels")]

@@ -141,7 +141,7 @@ class Cluster:
                 self.client.run(warm, target, values, workers=group)
 
 
-def _killed(future, error):
+def _killed(error):
     """The outcome of a case whose worker died too often (or that dask could not run)."""
     return {"status": "failed", "metrics": None, "error": f"{type(error).__name__}: {error}",
             "traceback": "".join(traceback.format_exception(error)), "warnings": [],
@@ -167,7 +167,7 @@ def run_cases(cluster, study, store, todo, progress, total):
             try:
                 outcome = future.result()
             except Exception as error:  # noqa: BLE001 (KilledWorker and the like)
-                outcome = _killed(future, error)
+                outcome = _killed(error)
             record = store.save(futures[future], outcome)
             pending.discard(future)
             if progress is not None:

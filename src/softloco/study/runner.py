@@ -90,7 +90,7 @@ def _run(study, store, result, todo, total, progress, cluster_options, rerun_fai
         raise study.error("metrics", "collect", unknown[0],
                           f"not a metric of the target; its metrics: {names}")
     client_warmup = time.perf_counter() - start
-    done = len(store.records) if study.design != "optimize" else 0
+    done = total - len(todo) if study.design != "optimize" else 0
     with Cluster(**cluster_options) as cluster:
         result.startup_s = cluster.startup_s
         start = time.perf_counter()
