@@ -31,3 +31,33 @@ def test_the_ishigami_function_from_a_latin_hypercube():
 
 def test_a_constant_output_has_no_indices():
     assert np.isnan(first_order_indices(np.eye(3), np.ones(3))).all()
+
+
+def test_a_grid_study_writes_its_figures_and_indices(tmp_path):
+    """The figures of a recorded 3 x 3 grid whose metric is y = 3 x1 - x2 (linear): the
+    scatter, the 2-D map and the indices 0.9 and 0.1 in sensitivity.csv."""
+    import csv
+
+    from softloco.study import load_study
+    from softloco.study.designs import cases
+    from softloco.study.figures import write_figures
+    from softloco.study.records import Store
+    from tests.study.conftest import GRID, write_study
+
+    text = GRID.format(duration=0.1).replace("[0.1, 0.2, 0.3, 0.4]", "[0.1, 0.2, 0.3]").replace(
+        "[0.1, 0.2]", "[0.2, 0.3, 0.4]").replace(
+        'collect = ["max_kinetic_energy_J", "final_kinetic_energy_J", "steps"]',
+        'collect = ["max_kinetic_energy_J"]')
+    study = load_study(write_study(tmp_path, text))
+    store = Store(study, tmp_path / "out")
+    for case in cases(study):
+        y = 3 * case.values["angle"] - case.values["mass"]
+        store.save(case, {"status": "done", "metrics": {"max_kinetic_energy_J": y},
+                          "error": None, "elapsed_s": 0.0, "worker": "here"})
+    written = {path.name for path in write_figures(study, store)}
+    assert written == {"metrics_vs_parameters.png", "map_angle_mass.png", "sensitivity.csv",
+                       "sensitivity.png"}
+    with open(tmp_path / "out" / "figures" / "sensitivity.csv") as f:
+        rows = list(csv.reader(f))
+    assert rows[0] == ["metric", "angle", "mass"]
+    assert np.allclose([float(v) for v in rows[1][1:]], [0.9, 0.1], atol=1e-6)
