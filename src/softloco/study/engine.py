@@ -138,7 +138,11 @@ class Cluster:
         others = [address for addresses in hosts.values() for address in addresses[1:]]
         for group in (first, others):
             if group:
-                self.client.run(warm, target, values, workers=group)
+                try:
+                    self.client.run(warm, target, values, workers=group)
+                except Exception as error:  # noqa: BLE001 (a worker that cannot run softloco)
+                    raise StudyError(f"the workers {group} cannot run the warm-up case "
+                                     f"({type(error).__name__}: {error})") from None
 
 
 def _killed(error):
