@@ -156,8 +156,12 @@ def test_the_shipped_studies_load_and_their_tables_have_markers():
     from softloco.study.cli import shipped_studies
 
     files = shipped_studies()
-    counts = {name: len(cases(load_study(Path(str(path))))) for name, path in files.items()}
+    studies = {name: load_study(Path(str(path))) for name, path in files.items()}
+    counts = {name: len(cases(study)) for name, study in studies.items()
+              if study.design != "optimize"}
     assert counts == {"mav-calibration": 9, "mav-g-scan": 5, "dead-fish-sensitivity": 16}
+    assert studies["mav-twist-calibration"].design == "optimize"
+    files = {name: path for name, path in files.items() if studies[name].table["columns"]}
     document = (Path(__file__).parents[2] / "docs" / "reproduction.md").read_text()
     for name in files:
         begin, end = markers(name)
