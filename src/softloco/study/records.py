@@ -4,7 +4,8 @@ Layout of ``out``: ``study.toml`` (the study file as run) and ``study.json`` (it
 fingerprint: a folder holds the cases of one study only), ``cases/<id>.h5`` (the case's result
 file, written by the worker that ran it), ``cases/<id>.json`` (its record: values, status,
 metrics, or error and traceback; written when the case finishes, atomically: a record on disk
-is whole), ``summary.csv`` (one row per case, rewritten atomically after each case).
+is whole), ``summary.csv`` (one row per case, rewritten atomically after each case from the records,
+and again whenever the study runs: not synced to the disk, unlike the records).
 """
 
 import csv
@@ -22,13 +23,15 @@ HEAD = ("id", "label", "status")
 TAIL = ("elapsed_s", "attempts", "worker", "error")
 
 
-def _atomic_write(path, text):
-    """Write ``text`` to ``path`` through a temporary file and a rename (never half a file)."""
+def _atomic_write(path, text, durable=True):
+    """Write ``text`` to ``path`` through a temporary file and a rename (never half a file);
+    ``durable``: on the disk before the rename (fsync, about 5 ms)."""
     temporary = path.with_name(f".{path.name}.{os.getpid()}.tmp")
     with open(temporary, "w", encoding="utf-8", newline="") as f:
         f.write(text)
-        f.flush()
-        os.fsync(f.fileno())
+        if durable:
+            f.flush()
+            os.fsync(f.fileno())
     os.replace(temporary, path)
 
 
@@ -127,7 +130,7 @@ class Store:
             if row["error"]:
                 row["error"] = str(row["error"]).splitlines()[0]
             writer.writerow(row)
-        _atomic_write(self.out / "summary.csv", lines.text)
+        _atomic_write(self.out / "summary.csv", lines.text, durable=False)  # the records' view
 
 
 class _CsvText:
