@@ -56,17 +56,18 @@ def test_a_killed_worker_loses_no_case(tmp_path, cluster):
     thread = threading.Thread(target=lambda: outcome.update(result=run_study(
         study, out=out, client=cluster.client, progress=False, figures=False)))
     thread.start()
+    pids = cluster.client.run(os.getpid)
     victim, running = None, []
     deadline = time.monotonic() + 120
     while victim is None and time.monotonic() < deadline:
-        busy = [address for address, keys in cluster.client.processing().items()
-                if keys and any("case-" in str(key) for key in keys)]
         records = list((out / "cases").glob("*.json")) if (out / "cases").exists() else []
+        busy = {address: keys for address, keys in cluster.client.processing().items()
+                if any("case-" in str(key) for key in keys)}
         if busy and records:              # mid-study: a case finished, another running
-            pids = cluster.client.run(os.getpid, workers=[busy[0]])
-            running = [str(key).split("-")[2] for key in cluster.client.processing()[busy[0]]]
-            victim = pids[busy[0]]
+            address, keys = next(iter(busy.items()))
+            victim = pids[address]
             os.kill(victim, signal.SIGKILL)
+            running = [str(key).split("-")[2] for key in keys]
         time.sleep(0.05)
     thread.join(timeout=300)
     assert victim is not None and not thread.is_alive()
