@@ -413,6 +413,9 @@ def main(argv=None):
     demo.set_defaults(handler=_demo)
     _add_run_commands(commands)
     _add_file_commands(commands)
+    from softloco.viz.cli_commands import add_viewer_commands
+
+    add_viewer_commands(commands)
     argv = sys.argv[1:] if argv is None else list(argv)
     runs_file = argv[:1] == ["run"] and len(argv) > 1 and argv[1].endswith(".toml")
     args = _file_run_parser().parse_args(argv[1:]) if runs_file else parser.parse_args(argv)
