@@ -1,6 +1,8 @@
 """softloco view --export: one HTML page that plays the run offline. The page is opened from
 disk in headless Chromium with every network request refused and recorded: it asks for
-nothing but itself, and it draws; its inline recording holds one pose update per frame."""
+nothing but itself, and it draws the model (against the same page with the model hidden); its
+inline recording lasts the run's duration over the speed and moves the bodies at every
+frame."""
 
 import base64
 import re
@@ -12,6 +14,7 @@ import zstandard
 
 from softloco.cli import main
 from softloco.io.results import load_result
+from softloco.viz.viewer import Viewer, load_scenes
 from tests.viewer.browser import ARTIFACTS, chromium_page, screenshot
 
 
@@ -39,7 +42,12 @@ def test_the_export_plays_offline(short_result, tmp_path, capsys):
                      if message.get("type") == "SetPositionMessage"
                      and message.get("name", "").endswith("/head")})
     assert len(stamps) >= len(trajectory) - 1
+    empty = tmp_path / "empty.html"             # the same page, the model hidden
+    with Viewer(load_scenes(short_result), port=0, speed=0.01) as viewer:
+        viewer.set_visible(False)
+        empty.write_text(viewer.recording(0.01), encoding="utf-8")
     requests = []
+    images = {}
     with chromium_page() as page:
         def refuse(route):
             requests.append(route.request.url)
@@ -49,15 +57,15 @@ def test_the_export_plays_offline(short_result, tmp_path, capsys):
                 route.abort()
 
         page.route("**/*", refuse)
-        page.goto(target.as_uri())
-        page.wait_for_selector("canvas", timeout=60_000)
-        time.sleep(3.0)
-        image = screenshot(page, ARTIFACTS / "viewer-export.png")
+        for name, page_path in (("drawn", target), ("empty", empty)):
+            page.goto(page_path.as_uri())
+            page.wait_for_selector("canvas", timeout=60_000)
+            time.sleep(6.0)         # the scene fades in
+            images[name] = screenshot(page, ARTIFACTS / f"viewer-export-{name}.png")
     outside = [url for url in requests if not url.startswith(("file:", "data:", "blob:"))]
     assert not outside, f"the exported page fetched {outside}"
-    centre = image[image.shape[0] // 4: 3 * image.shape[0] // 4,
-                   image.shape[1] // 4: 3 * image.shape[1] // 4].reshape(-1, 3)
-    assert len(np.unique(centre, axis=0)) > 20, "the exported page shows an empty view"
+    changed = np.abs(images["drawn"].astype(int) - images["empty"].astype(int)).sum(axis=2) > 30
+    assert changed.mean() > 0.002, "the exported page does not draw the model"
 
 
 def test_a_folder_export_holds_index_html(short_result, tmp_path):

@@ -21,8 +21,8 @@ def _draw(ax, scene, k):
               for s in scene.solids]
     meshes += [(d.vertices[k], d.faces, d.color, d.opacity) for d in scene.deforming]
     for vertices, faces, color, opacity in meshes:
-        ax.add_collection3d(Poly3DCollection(vertices[faces], facecolor=_rgb(color),
-                                             edgecolor="none", alpha=opacity, shade=True))
+        ax.add_collection3d(Poly3DCollection(vertices[faces], facecolors=_rgb(color),
+                                             linewidths=0.0, alpha=opacity, shade=True))
     if scene.vortices is not None:
         v = scene.vortices
         ax.scatter(*v.positions[k].T, c=v.colors / 255, s=12)

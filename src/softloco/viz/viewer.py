@@ -20,7 +20,7 @@ from pathlib import Path
 import numpy as np
 
 from softloco.errors import SoftlocoError, field_error
-from softloco.viz.scene import COLORS, MAX_FRAMES, run_scene
+from softloco.viz.scene import COLORS, MAX_FRAMES, RunScene, run_scene
 
 #: wall seconds between two frames while playing
 TICK = 1.0 / 30.0
@@ -29,16 +29,20 @@ PLAYBACK = 10.0
 
 
 def load_scenes(items, frames=MAX_FRAMES):
-    """The :class:`RunScene` of each of ``items``: result-file paths or trajectories (with
-    their model); a file that is missing, truncated or not a result is a
+    """The :class:`RunScene` of each of ``items``: result-file paths, trajectories (with
+    their model) or scenes already made (:func:`~softloco.viz.scene.run_scene`, e.g. with
+    the loads of a run of one's own); a file that is missing, truncated or not a result is a
     :class:`SoftlocoError` naming it."""
     from softloco.integrate.trajectory import Trajectory
     from softloco.io.results import load_result
 
-    if isinstance(items, str | Path | Trajectory):
+    if isinstance(items, str | Path | Trajectory | RunScene):
         items = [items]
     scenes = []
     for k, item in enumerate(items):
+        if isinstance(item, RunScene):
+            scenes.append(item)
+            continue
         trajectory = item if isinstance(item, Trajectory) else load_result(item)
         name = Path(item).name if not isinstance(item, Trajectory) else f"run {k}"
         scenes.append(run_scene(trajectory, name, frames))
@@ -82,7 +86,8 @@ class Viewer:
 
         self.scenes = list(scenes)
         self.requested_port = port
-        self.server = viser.ViserServer(host=host, port=port, verbose=False)
+        with contextlib.redirect_stdout(io.StringIO()):      # viser's banner: we say where
+            self.server = viser.ViserServer(host=host, port=port, verbose=False)
         self.port = self.server.get_port()
         self.server.scene.set_up_direction("+z")
         self.offsets = self._offsets()
@@ -127,7 +132,7 @@ class Viewer:
         if scene.vortices is not None:
             v = scene.vortices
             handle = add.add_point_cloud(f"{root}/vortices", v.positions[0], v.colors,
-                                         point_size=2 * v.radius, point_shape="circle",
+                                         point_size=v.radius, point_shape="circle",
                                          precision="float32")
             self._updates.append((k, lambda i, h=handle: setattr(
                 h, "points", v.positions[i].astype(np.float32))))
@@ -166,6 +171,10 @@ class Viewer:
     def show(self, t):
         """Draw every run at time ``t`` (s)."""
         self.time = float(t)
+        if getattr(self, "slider", None) is not None and self.slider.value != self.time:
+            self._ticking = True                # the slider follows without calling back
+            self.slider.value = min(max(self.time, self.slider.min), self.slider.max)
+            self._ticking = False
         indices = [self.frame_index(k, t) for k in range(len(self.scenes))]
         with self.server.atomic():
             for k, update in self._updates:
@@ -230,9 +239,6 @@ class Viewer:
                 if t > self.end:
                     t = self.slider.min if self.loop.value else self.end
                     self.playing.value = bool(self.loop.value)
-                self._ticking = True
-                self.slider.value = min(t, self.end)
-                self._ticking = False
                 self.show(t)
             last = now
 
