@@ -1,7 +1,8 @@
 """The viewer in a real browser: a short run served by softloco.viz.view, opened in headless
 Chromium. The scene reports its nodes and the poses of its bodies; projected through the
 browser's own camera, every body lands on pixels that differ from the same view with the model
-hidden. The screenshot is kept in out/ci-artifacts/viewer.png."""
+hidden; with 'follow the base' the browser's camera looks at the base. The screenshot is kept
+in out/ci-artifacts/viewer.png."""
 
 import socket
 import time
@@ -70,6 +71,7 @@ def _check_in_browser(viewer, path):
         pixels, depth = project(np.array(list(positions.values())), camera.position,
                                 camera.wxyz, camera.fov, camera.image_width,
                                 camera.image_height)
+        _check_follow(viewer, client, trajectory)
     assert np.all(depth > 0), "the bodies are behind the camera"
     scale = drawn.shape[1] / camera.image_width
     changed = np.abs(drawn.astype(int) - empty.astype(int)).sum(axis=2) > 30
@@ -79,3 +81,15 @@ def _check_in_browser(viewer, path):
         patch = changed[max(v - 3, 0):v + 4, max(u - 3, 0):u + 4]
         assert patch.mean() > 0.5, f"{name} is not drawn at pixel ({u}, {v})"
     assert changed.mean() > 0.002, "the model covers almost nothing of the view"
+
+
+def _check_follow(viewer, client, trajectory):
+    """'follow the base': the browser's camera looks at the base, keeping its offset."""
+    offset = client.camera.position - client.camera.look_at
+    viewer.follow.value = True
+    k = len(trajectory) // 2
+    viewer.show(trajectory.time[k])
+    _settle(viewer, 1.0)
+    base = trajectory.base_pose[k, :3, 3]
+    np.testing.assert_allclose(client.camera.look_at, base, atol=1e-6)
+    np.testing.assert_allclose(client.camera.position - client.camera.look_at, offset, atol=1e-6)

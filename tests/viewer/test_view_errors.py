@@ -35,3 +35,12 @@ def test_bad_options_exit_2(capsys, argv):
     assert stop.value.code == 2
     err = capsys.readouterr().err
     assert argv[2] in err and "Traceback" not in err
+
+
+def test_a_result_without_its_model_cannot_be_drawn(short_result):
+    from softloco.errors import SoftlocoError
+    from softloco.io.results import load_result
+    from softloco.viz.viewer import load_scenes
+
+    with pytest.raises(SoftlocoError, match="carries no model"):
+        load_scenes(load_result(short_result, model=False))
