@@ -6,13 +6,7 @@ import numpy as np
 
 from softloco.viz.scene import ellipsoid_mesh, inertia_ellipsoid, tube_mesh
 from softloco.viz.urdf_visuals import box_mesh, cylinder_mesh
-
-
-def _volume(vertices, faces):
-    """Signed volume enclosed by a closed triangle mesh (divergence theorem): positive when
-    the faces turn outward (counter-clockwise seen from outside)."""
-    a, b, c = (vertices[faces[:, k]] for k in range(3))
-    return np.einsum("ij,ij->i", a, np.cross(b, c)).sum() / 6.0
+from tests.viewer.meshes import volume
 
 
 def _rotation(seed):
@@ -45,8 +39,7 @@ def test_ellipsoid_mesh_lies_on_the_ellipsoid_and_is_closed():
     edges = np.sort(np.concatenate([faces[:, [0, 1]], faces[:, [1, 2]], faces[:, [2, 0]]]), axis=1)
     _, counts = np.unique(edges, axis=0, return_counts=True)
     assert np.all(counts == 2)          # every edge shared by two triangles: closed
-    volume = _volume(vertices, faces)
-    np.testing.assert_allclose(volume, 4 / 3 * np.pi * semi.prod(), rtol=5e-3)
+    np.testing.assert_allclose(volume(vertices, faces), 4 / 3 * np.pi * semi.prod(), rtol=5e-3)
 
 
 def test_a_straight_tube_encloses_its_prism():
@@ -56,17 +49,17 @@ def test_a_straight_tube_encloses_its_prism():
     vertices, faces = tube_mesh(frames, np.full(5, a), np.full(5, b), sides)
     assert vertices.shape == (2, 5 * sides + 2, 3)
     prism = length * sides / 2 * np.sin(2 * np.pi / sides) * a * b
-    np.testing.assert_allclose(_volume(vertices[1], faces), prism, rtol=1e-12)
+    np.testing.assert_allclose(volume(vertices[1], faces), prism, rtol=1e-12)
     local = (vertices[0, :-2] - frames[0, 0, :3, 3]) @ frames[0, 0, :3, :3]
     np.testing.assert_allclose((local[:, 1] / a) ** 2 + (local[:, 2] / b) ** 2, 1.0, rtol=1e-12)
 
 
 def test_box_and_cylinder_volumes():
     vertices, faces = box_mesh(np.array([0.1, 0.2, 0.05]))
-    np.testing.assert_allclose(_volume(vertices, faces), 0.2 * 0.4 * 0.1, rtol=1e-12)
+    np.testing.assert_allclose(volume(vertices, faces), 0.2 * 0.4 * 0.1, rtol=1e-12)
     vertices, faces = cylinder_mesh(0.05, 0.3, sides=32)
     np.testing.assert_allclose(vertices[:, 2].min(), -0.15)
-    np.testing.assert_allclose(_volume(vertices, faces),
+    np.testing.assert_allclose(volume(vertices, faces),
                                0.3 * 16 * np.sin(2 * np.pi / 32) * 0.05 ** 2, rtol=1e-12)
 
 

@@ -14,6 +14,7 @@ from softloco.scenarios import dead_fish_kvs
 from softloco.scenarios.files import shipped_files
 from softloco.viz.scene import inertia_ellipsoid, run_scene
 from softloco.viz.viewer import Viewer, load_scenes
+from tests.viewer.meshes import volume
 
 
 @pytest.fixture(scope="module")
@@ -85,11 +86,20 @@ URDF = """<?xml version="1.0"?>
   <link name="arm">
     <inertial><mass value="0.2"/>
       <inertia ixx="1e-4" ixy="0" ixz="0" iyy="1e-4" iyz="0" izz="1e-4"/></inertial>
+    <visual><geometry><mesh filename="cube.stl" scale="0.1 0.1 0.1"/></geometry></visual>
+    <visual><geometry><mesh filename="cube_ascii.stl" scale="0.2 0.2 0.2"/></geometry></visual>
+    <visual><geometry><mesh filename="package://elsewhere/part.dae"/></geometry></visual>
+  </link>
+  <link name="bare">
+    <inertial><mass value="0.2"/>
+      <inertia ixx="1e-4" ixy="0" ixz="0" iyy="1e-4" iyz="0" izz="1e-4"/></inertial>
   </link>
   <joint name="weld" type="fixed">
     <parent link="base"/><child link="cap"/><origin xyz="0 0 0.3"/></joint>
   <joint name="hinge" type="revolute">
     <parent link="base"/><child link="arm"/><origin xyz="0.2 0 0"/><axis xyz="0 0 1"/></joint>
+  <joint name="hinge2" type="revolute">
+    <parent link="arm"/><child link="bare"/><origin xyz="0.2 0 0"/><axis xyz="0 0 1"/></joint>
 </robot>
 """
 
@@ -106,14 +116,42 @@ method = "dopri5"
 """
 
 
+def _unit_cube():
+    """The 12 triangles (12, 3, 3) of the unit cube [0, 1]^3, turning outward."""
+    from softloco.viz.urdf_visuals import box_mesh
+
+    vertices, faces = box_mesh(np.full(3, 0.5))
+    return (vertices + 0.5)[faces]
+
+
+def _write_stl(triangles, binary, path):
+    if binary:
+        record = np.zeros(len(triangles), dtype=[("normal", "<f4", 3), ("corners", "<f4", (3, 3)),
+                                                 ("attribute", "<u2")])
+        record["corners"] = triangles
+        path.write_bytes(b"\0" * 80 + len(triangles).to_bytes(4, "little") + record.tobytes())
+        return
+    facets = "".join("facet normal 0 0 0\nouter loop\n" + "".join(
+        f"vertex {x} {y} {z}\n" for x, y, z in t) + "endloop\nendfacet\n" for t in triangles)
+    path.write_text(f"solid cube\n{facets}endsolid cube\n")
+
+
 def test_urdf_visuals_sit_on_their_links(tmp_path):
     (tmp_path / "tool.urdf").write_text(URDF)
+    _write_stl(_unit_cube(), True, tmp_path / "cube.stl")
+    _write_stl(_unit_cube(), False, tmp_path / "cube_ascii.stl")
     (tmp_path / "tool.toml").write_text(MODEL)
     spec = loads_model_file(MODEL, str(tmp_path / "tool.toml"), tmp_path)
     trajectory = spec.simulate(output=tmp_path / "tool.h5")
     scene = run_scene(load_result(tmp_path / "tool.h5"), "tool")
     solids = {solid.name: solid for solid in scene.solids}
-    assert set(solids) == {"base.visual[0]", "cap.visual[0]", "arm"}   # arm: no visual
+    # the arm's STL meshes (a package:// one left out), the bare link's inertia ellipsoid
+    assert set(solids) == {"base.visual[0]", "cap.visual[0]", "arm.visual[0]", "arm.visual[1]",
+                           "bare"}
+    for name, side in (("arm.visual[0]", 0.1), ("arm.visual[1]", 0.2)):
+        np.testing.assert_allclose(volume(solids[name].vertices, solids[name].faces), side ** 3,
+                                   rtol=1e-6)       # float32 corners
+        assert solids[name].body == "arm"
     box, cap = solids["base.visual[0]"], solids["cap.visual[0]"]
     assert box.body == cap.body == "base"
     # the box turned by 90 deg about z: 0.1 along x, 0.2 along y, centred 0.1 m ahead
