@@ -44,3 +44,17 @@ def test_a_result_without_its_model_cannot_be_drawn(short_result):
 
     with pytest.raises(SoftlocoError, match="carries no model"):
         load_scenes(load_result(short_result, model=False))
+
+
+def test_scenario_options_that_do_not_rebuild_the_loads_are_named(short_result):
+    from dataclasses import replace
+
+    from softloco.errors import SoftlocoError
+    from softloco.io.results import load_result
+    from softloco.viz.viewer import load_scenes
+
+    trajectory = load_result(short_result)
+    metadata = {"scenario": {"name": "mav-hovering", "parameters": {"wingspan": 1.0}}}
+    with pytest.raises(SoftlocoError, match=r"metadata\['scenario'\] = 'mav-hovering': cannot "
+                                            r"rebuild the run's loads"):
+        load_scenes(replace(trajectory, metadata=metadata))

@@ -11,12 +11,14 @@ other run (a user's own ``simulate`` call) has no loads to draw: its bodies are 
 
 from pathlib import Path
 
-from softloco.errors import SoftlocoError
+from softloco.errors import SoftlocoError, field_error
 
 
 def run_loads(trajectory):
-    """The loads (list) of the run of ``trajectory``, rebuilt from its metadata ([] when the
-    metadata do not say how: a user's own run)."""
+    """The loads (list) of the run of ``trajectory``, rebuilt from its metadata: [] when the
+    metadata do not say how (a user's own run) or when the model file's text no longer reads
+    (a URDF it includes moved: the model itself is rebuilt from the result file); a
+    scenario's options that do not rebuild its loads are a :class:`SoftlocoError`."""
     metadata = trajectory.metadata
     source = metadata.get("model_file")
     if isinstance(source, dict) and isinstance(source.get("text"), str):
@@ -28,11 +30,15 @@ def run_loads(trajectory):
         except SoftlocoError:    # a URDF that moved since the run: the bodies are still drawn
             return []
     scenario = metadata.get("scenario")
-    if isinstance(scenario, dict):
-        rebuild = _SCENARIOS.get(scenario.get("name"))
-        if rebuild is not None:
-            return rebuild(scenario)
-    return []
+    rebuild = _SCENARIOS.get(scenario.get("name")) if isinstance(scenario, dict) else None
+    if rebuild is None:
+        return []
+    try:
+        return rebuild(scenario)
+    except (KeyError, TypeError, ValueError, SoftlocoError) as error:
+        raise field_error(SoftlocoError, "metadata['scenario']", scenario.get("name"),
+                          f"cannot rebuild the run's loads ({type(error).__name__}: {error})"
+                          ) from None
 
 
 def _mav_loads(scenario):

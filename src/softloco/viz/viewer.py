@@ -11,7 +11,6 @@ viser's client build and the recording inline: it plays offline, in any browser.
 
 import contextlib
 import io
-import math
 import re
 import threading
 import time
@@ -55,11 +54,7 @@ def default_speed(scenes):
     """Simulated seconds per wall second that play the longest run in :data:`PLAYBACK` s,
     rounded to one significant digit."""
     duration = max(float(s.time[-1] - s.time[0]) for s in scenes)
-    if duration <= 0.0:
-        return 1.0
-    speed = duration / PLAYBACK
-    digit = 10.0 ** math.floor(math.log10(speed))
-    return round(speed / digit) * digit
+    return float(f"{duration / PLAYBACK:.1g}") if duration > 0.0 else 1.0
 
 
 def _node(text):
@@ -97,7 +92,7 @@ class Viewer:
         self._frame_camera()
         self.time = float(min(s.time[0] for s in self.scenes))
         self.end = float(max(s.time[-1] for s in self.scenes))
-        self._lock = threading.Lock()
+        self._lock = threading.RLock()
         self._stop = threading.Event()
         self._add_controls(default_speed(self.scenes) if speed is None else speed)
         self.show(self.time)
@@ -170,17 +165,18 @@ class Viewer:
 
     def show(self, t):
         """Draw every run at time ``t`` (s)."""
-        self.time = float(t)
-        if getattr(self, "slider", None) is not None and self.slider.value != self.time:
-            self._ticking = True                # the slider follows without calling back
-            self.slider.value = min(max(self.time, self.slider.min), self.slider.max)
-            self._ticking = False
-        indices = [self.frame_index(k, t) for k in range(len(self.scenes))]
-        with self.server.atomic():
-            for k, update in self._updates:
-                update(indices[k])
-        if getattr(self, "follow", None) is not None and self.follow.value:
-            self._follow(indices[0])
+        with self._lock:                        # the playing thread and the slider's callbacks
+            self.time = float(t)
+            if getattr(self, "slider", None) is not None and self.slider.value != self.time:
+                self._ticking = True            # the slider follows without calling back
+                self.slider.value = min(max(self.time, self.slider.min), self.slider.max)
+                self._ticking = False
+            indices = [self.frame_index(k, t) for k in range(len(self.scenes))]
+            with self.server.atomic():
+                for k, update in self._updates:
+                    update(indices[k])
+            if getattr(self, "follow", None) is not None and self.follow.value:
+                self._follow(indices[0])
 
     def _follow(self, i):
         """Move every client's camera with the first run's base, keeping its offset."""
