@@ -80,7 +80,6 @@ class Viewer:
         import viser
 
         self.scenes = list(scenes)
-        self.requested_port = port
         with contextlib.redirect_stdout(io.StringIO()):      # viser's banner: we say where
             self.server = viser.ViserServer(host=host, port=port, verbose=False)
         self.port = self.server.get_port()
@@ -94,6 +93,7 @@ class Viewer:
         self.end = float(max(s.time[-1] for s in self.scenes))
         self._lock = threading.RLock()
         self._stop = threading.Event()
+        self._ticking = False               # True while show() moves the slider
         self._add_controls(default_speed(self.scenes) if speed is None else speed)
         self.show(self.time)
 
@@ -107,8 +107,10 @@ class Viewer:
     def _add_scene(self, k, scene):
         add, root = self.server.scene, f"/run{k}"
         self._roots.append(add.add_frame(root, show_axes=False, position=self.offsets[k]))
-        add.add_label(f"{root}/label", scene.name, position=scene.base[0, :3, 3]
-                      + (0.0, 0.0, 0.8 * scene.size()))
+        above = np.array([0.0, 0.0, 0.8 * scene.size()])
+        label = add.add_label(f"{root}/label", scene.name, position=scene.base[0, :3, 3] + above)
+        self._updates.append((k, lambda i: setattr(label, "position",
+                                                   scene.base[i, :3, 3] + above)))
         for solid in scene.solids:
             frame = add.add_frame(f"{root}/{_node(solid.name)}", show_axes=False)
             add.add_mesh_simple(f"{root}/{_node(solid.name)}/mesh", solid.vertices,
@@ -147,16 +149,17 @@ class Viewer:
 
     def _frame_camera(self):
         """Initial camera: looking at the middle of all runs from the side and above."""
-        lower = min(s.bounds()[0].min() for s in self.scenes)
-        upper = max(s.bounds()[1].max() for s in self.scenes)
+        corners = np.array([np.array(s.bounds()) + o for s, o in zip(self.scenes, self.offsets,
+                                                                       strict=True)])
+        lower, upper = corners[:, 0].min(axis=0), corners[:, 1].max(axis=0)
         centre = np.mean([s.base[0, :3, 3] + o for s, o in zip(self.scenes, self.offsets,
                                                                  strict=True)], axis=0)
-        reach = max(upper - lower, self.offsets[-1, 1], 1e-3)
+        reach = max(float((upper - lower).max()), 1e-3)
         self.server.initial_camera.look_at = centre
         self.server.initial_camera.position = centre + reach * np.array([1.2, -1.6, 0.9])
         self.server.scene.add_grid("/grid", width=4 * reach, height=4 * reach,
                                    cell_size=reach / 10, section_size=reach / 2,
-                                   position=(centre[0], centre[1], lower))
+                                   position=(centre[0], centre[1], lower[2]))
 
     def frame_index(self, k, t):
         """Index of the frame of run k shown at time t (s): the last at or before t."""
@@ -199,8 +202,9 @@ class Viewer:
         return out
 
     def node_count(self):
-        """Number of drawn meshes, point clouds and arrow sets (the model and its flow)."""
-        return len(self._updates)
+        """Number of drawn meshes, point clouds and arrow sets (the model and its flow; the
+        runs' labels not counted)."""
+        return len(self._updates) - len(self.scenes)
 
     def set_visible(self, visible):
         """Show or hide every run (the grid stays)."""
@@ -221,7 +225,6 @@ class Viewer:
             self.loop = gui.add_checkbox("loop", initial_value=True)
             self.follow = gui.add_checkbox("follow the base", initial_value=False)
         self.slider.on_update(lambda _: None if self._ticking else self.show(self.slider.value))
-        self._ticking = False
         self._thread = threading.Thread(target=self._play, daemon=True)
         self._thread.start()
 
