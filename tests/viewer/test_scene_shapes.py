@@ -165,3 +165,72 @@ def test_urdf_visuals_sit_on_their_links(tmp_path):
         positions = viewer.body_positions(trajectory.time[-1])
     np.testing.assert_allclose(positions["run0/base.visual[0]"],
                                trajectory.base_pose[-1, :3, 3], atol=1e-15)
+
+
+RIGID = """format = "softloco-model 1"
+[model]
+gravity = [0.0, 0.0, 0.0]
+[bodies.hull]
+mass = 0.05
+inertia = [1e-6, 4e-5, 4e-5]
+[bodies.hull.points]
+kind = "ElongatedBody"
+length = 0.12
+section = { kind = "EllipticSection", half_width = 0.01, half_height = 0.02 }
+frame = { translation = [-0.06, 0.0, 0.0] }
+[bodies.fin]
+parent = "hull"
+joint = { kind = "RevoluteJoint", axis = [1.0, 0.0, 0.0] }
+placement = { translation = [0.0, 0.02, 0.0], rpy = [0.0, 0.0, 1.5707963267948966] }
+mass = 1e-3
+inertia = [1e-8, 1e-8, 1e-8]
+points = { kind = "LiftingSurface", span = 0.05, chord = 0.03 }
+[flows.stream]
+kind = "UniformFlow"
+velocity = [-0.2, 0.0, 0.0]
+[[loads]]
+kind = "ElongatedBodyHydrodynamics"
+body = "hull"
+flow = "stream"
+[[loads]]
+kind = "QuasiSteadyAerodynamics"
+wing = "fin"
+chord_direction = [0.0, 0.0, -1.0]
+[motions]
+fin = { kind = "Harmonic", amplitude = 0.5, frequency = 10.0 }
+[simulation]
+duration = 0.05
+samples = 4
+method = "dopri5"
+"""
+
+
+def test_rigid_lines_and_lifting_surfaces(tmp_path):
+    """A rigid ElongatedBody with a section is a tube along its line, a rigid LiftingSurface
+    named by an aerodynamic load a plate of its chord, both moving with their bodies."""
+    spec = loads_model_file(RIGID, str(tmp_path / "rigid.toml"), tmp_path)
+    spec.simulate(output=tmp_path / "rigid.h5")
+    trajectory = load_result(tmp_path / "rigid.h5")
+    scene = run_scene(trajectory, "rigid")
+    meshes = {mesh.name: mesh for mesh in scene.deforming}
+    assert set(meshes) == {"hull", "fin (wing)"}
+    assert {solid.name for solid in scene.solids} == {"fin"}   # the fin's inertia ellipsoid
+    model = trajectory.model
+    assert np.ptp(trajectory.q) > 0.1                    # the fin strokes
+    for k, (pose, q) in enumerate(zip(scene.base, trajectory.q, strict=True)):
+        # the hull's tube: from x = -0.06 to 0.06 in the hull's frame, half-sizes 0.01 and 0.02
+        local = (meshes["hull"].vertices[k] - pose[:3, 3]) @ pose[:3, :3]
+        np.testing.assert_allclose(local.min(axis=0), [-0.06, -0.01, -0.02], atol=1e-12)
+        np.testing.assert_allclose(local.max(axis=0), [0.06, 0.01, 0.02], atol=1e-12)
+        # the fin: its frame yawed by 90 deg (span x_fin = y_hull, y_fin = -x_hull), then
+        # turned by q about the span; the leading edge along y_hull from (0, 0.02, 0) and the
+        # chord 0.03 along R_x(q) (0, 0, -1) = (0, sin q, -cos q) in the fin's axes
+        vertices = (meshes["fin (wing)"].vertices[k] - pose[:3, 3]) @ pose[:3, :3]
+        n = vertices.shape[0] // 2
+        leading, trailing = vertices[:n], vertices[n:]
+        np.testing.assert_allclose(leading[:, 0], 0.0, atol=1e-12)
+        np.testing.assert_allclose(leading[:, 2], 0.0, atol=1e-12)
+        np.testing.assert_allclose(leading[[0, -1], 1], [0.02, 0.07], atol=1e-12)
+        angle = q[model.joint_slice("fin")][0]
+        np.testing.assert_allclose(trailing - leading, np.tile(
+            0.03 * np.array([-np.sin(angle), 0.0, -np.cos(angle)]), (n, 1)), atol=1e-12)
