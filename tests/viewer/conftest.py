@@ -5,6 +5,14 @@ import pytest
 
 from softloco.io.modelfile import loads_model_file
 
+
+def in_a_stream(body, speed):
+    """The model-file tables of a uniform stream ``speed`` (m/s) along -x and of the
+    elongated-body hydrodynamics of ``body`` in it."""
+    return (f'[flows.stream]\nkind = "UniformFlow"\nvelocity = [{-speed}, 0.0, 0.0]\n\n'
+            f'[[loads]]\nkind = "ElongatedBodyHydrodynamics"\nbody = "{body}"\nflow = "stream"\n')
+
+
 MODEL = """
 format = "softloco-model 1"
 
@@ -32,14 +40,7 @@ damping = [0.0, 0.0, 0.0, 0.0, 0.0, 1e-6]
 strains = "planar-bending"
 discretization = { kind = "GeometricallyExact", segments = 6 }
 
-[flows.stream]
-kind = "UniformFlow"
-velocity = [-0.1, 0.0, 0.0]
-
-[[loads]]
-kind = "ElongatedBodyHydrodynamics"
-body = "tail"
-flow = "stream"
+""" + in_a_stream("tail", 0.1) + """
 
 [motions]
 hub = { kind = "Harmonic", amplitude = 0.6, frequency = 5.0 }

@@ -14,6 +14,7 @@ from softloco.scenarios import dead_fish_kvs
 from softloco.scenarios.files import shipped_files
 from softloco.viz.scene import inertia_ellipsoid, run_scene
 from softloco.viz.viewer import Viewer, load_scenes
+from tests.viewer.conftest import in_a_stream
 from tests.viewer.meshes import volume
 
 
@@ -185,13 +186,7 @@ placement = { translation = [0.0, 0.02, 0.0], rpy = [0.0, 0.0, 1.570796326794896
 mass = 1e-3
 inertia = [1e-8, 1e-8, 1e-8]
 points = { kind = "LiftingSurface", span = 0.05, chord = 0.03 }
-[flows.stream]
-kind = "UniformFlow"
-velocity = [-0.2, 0.0, 0.0]
-[[loads]]
-kind = "ElongatedBodyHydrodynamics"
-body = "hull"
-flow = "stream"
+""" + in_a_stream("hull", 0.2) + """
 [[loads]]
 kind = "QuasiSteadyAerodynamics"
 wing = "fin"
