@@ -6,6 +6,7 @@ import contextlib
 import os
 import shutil
 import tempfile
+import time
 from pathlib import Path
 
 import numpy as np
@@ -51,6 +52,22 @@ def screenshot(page, path):
     path.parent.mkdir(parents=True, exist_ok=True)
     page.screenshot(path=str(path))
     return np.asarray(Image.open(path).convert("RGB"))
+
+
+def settled_screenshot(page, path, unlike=None, timeout=60.0):
+    """A screenshot (as :func:`screenshot`) once the page has stopped changing (two shots 0.5 s
+    apart alike) and, if ``unlike`` (an image) is given, differs from it: the browser has
+    drawn what it was last sent. Fails the test after ``timeout`` s."""
+    start, previous = time.monotonic(), None
+    while time.monotonic() - start < timeout:
+        image = screenshot(page, path)
+        if previous is not None and np.array_equal(image, previous) and (
+                unlike is None or not np.array_equal(image, unlike)):
+            return image
+        previous = image
+        time.sleep(0.5)
+    pytest.fail(f"the page did not settle{'' if unlike is None else ' on a new view'} within "
+                f"{timeout:g} s")
 
 
 def project(points, position, wxyz, fov, width, height):

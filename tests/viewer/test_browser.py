@@ -13,7 +13,7 @@ import pytest
 from softloco.dynamics.kinematics import forward_kinematics
 from softloco.io.results import load_result
 from softloco.viz.viewer import view
-from tests.viewer.browser import ARTIFACTS, chromium_page, project, screenshot
+from tests.viewer.browser import ARTIFACTS, chromium_page, project, settled_screenshot
 
 
 def _wait(condition, timeout=60.0, what="the condition"):
@@ -22,12 +22,6 @@ def _wait(condition, timeout=60.0, what="the condition"):
         if time.monotonic() - start > timeout:
             pytest.fail(f"{what} did not happen within {timeout:g} s")
         time.sleep(0.2)
-
-
-def _settle(viewer, seconds=2.0):
-    """Let the browser receive the last scene updates and render them."""
-    viewer.server.flush()
-    time.sleep(seconds)
 
 
 def test_the_browser_draws_the_bodies_where_the_scene_puts_them(short_result, capsys):
@@ -61,12 +55,13 @@ def _check_in_browser(viewer, path):
         _wait(lambda: viewer.server.get_clients(), what="the browser's connection")
         client = next(iter(viewer.server.get_clients().values()))
         _wait(lambda: client.camera.image_width > 0, what="the browser's camera report")
+        first = settled_screenshot(page, ARTIFACTS / "viewer.png")
         viewer.set_visible(False)
-        _settle(viewer)
-        empty = screenshot(page, ARTIFACTS / "viewer-empty.png")
+        viewer.server.flush()
+        empty = settled_screenshot(page, ARTIFACTS / "viewer-empty.png", unlike=first)
         viewer.set_visible(True)
-        _settle(viewer)
-        drawn = screenshot(page, ARTIFACTS / "viewer.png")
+        viewer.server.flush()
+        drawn = settled_screenshot(page, ARTIFACTS / "viewer.png", unlike=empty)
         camera = client.camera
         pixels, depth = project(np.array(list(positions.values())), camera.position,
                                 camera.wxyz, camera.fov, camera.image_width,
@@ -89,7 +84,7 @@ def _check_follow(viewer, client, trajectory):
     viewer.follow.value = True
     k = len(trajectory) // 2
     viewer.show(trajectory.time[k])
-    _settle(viewer, 1.0)
     base = trajectory.base_pose[k, :3, 3]
-    np.testing.assert_allclose(client.camera.look_at, base, atol=1e-6)
+    _wait(lambda: np.allclose(client.camera.look_at, base, rtol=0.0, atol=1e-6),
+          what="the camera's move onto the base")
     np.testing.assert_allclose(client.camera.position - client.camera.look_at, offset, atol=1e-6)

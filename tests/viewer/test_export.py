@@ -6,16 +6,16 @@ frame."""
 
 import base64
 import re
-import time
 
 import msgspec
 import numpy as np
+import pytest
 import zstandard
 
 from softloco.cli import main
 from softloco.io.results import load_result
 from softloco.viz.viewer import Viewer, load_scenes
-from tests.viewer.browser import ARTIFACTS, chromium_page, screenshot
+from tests.viewer.browser import ARTIFACTS, VIEWPORT, chromium_page, settled_screenshot
 
 
 def _recording(page_text):
@@ -26,6 +26,18 @@ def _recording(page_text):
         raw[:8], "little"))
     length = int.from_bytes(inner[:8], "little")
     return msgspec.msgpack.decode(inner[8:8 + length])
+
+
+def _pause(page):
+    """Click the player's play / pause button, the first of the bottom bar (the page then
+    settles: the scene stops moving once it has faded in)."""
+    buttons = page.locator("button")
+    for k in range(buttons.count()):
+        box = buttons.nth(k).bounding_box()
+        if box and box["y"] > VIEWPORT["height"] - 80 and box["x"] < 80:
+            buttons.nth(k).click()
+            return
+    pytest.fail("the exported page shows no player")
 
 
 def test_the_export_plays_offline(short_result, tmp_path, capsys):
@@ -60,8 +72,8 @@ def test_the_export_plays_offline(short_result, tmp_path, capsys):
         for name, page_path in (("drawn", target), ("empty", empty)):
             page.goto(page_path.as_uri())
             page.wait_for_selector("canvas", timeout=60_000)
-            time.sleep(6.0)         # the scene fades in
-            images[name] = screenshot(page, ARTIFACTS / f"viewer-export-{name}.png")
+            _pause(page)
+            images[name] = settled_screenshot(page, ARTIFACTS / f"viewer-export-{name}.png")
     outside = [url for url in requests if not url.startswith(("file:", "data:", "blob:"))]
     assert not outside, f"the exported page fetched {outside}"
     changed = np.abs(images["drawn"].astype(int) - images["empty"].astype(int)).sum(axis=2) > 30
