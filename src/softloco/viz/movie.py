@@ -9,6 +9,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 from mpl_toolkits.mplot3d.art3d import Poly3DCollection  # noqa: E402
 
 from softloco.viz.animation import save_animation  # noqa: E402
+from softloco.viz.scene import COLORS  # noqa: E402
 
 
 def _rgb(color):
@@ -17,8 +18,7 @@ def _rgb(color):
 
 def _draw(ax, scene, k):
     """The meshes and the flow of ``scene`` at frame k on the 3-D axes ``ax``."""
-    meshes = [((s.poses[k, :3, :3] @ s.vertices.T).T + s.poses[k, :3, 3], s.faces, s.color, 1.0)
-              for s in scene.solids]
+    meshes = [(s.world(k), s.faces, s.color, 1.0) for s in scene.solids]
     meshes += [(d.vertices[k], d.faces, d.color, d.opacity) for d in scene.deforming]
     for vertices, faces, color, opacity in meshes:
         ax.add_collection3d(Poly3DCollection(vertices[faces], facecolors=_rgb(color),
@@ -28,7 +28,7 @@ def _draw(ax, scene, k):
         ax.scatter(*v.positions[k].T, c=v.colors / 255, s=12)
     if scene.arrows is not None:
         a = scene.arrows
-        ax.quiver(*a.starts[k].T, *(a.ends[k] - a.starts[k]).T, color=_rgb((40, 160, 90)),
+        ax.quiver(*a.starts[k].T, *(a.ends[k] - a.starts[k]).T, color=_rgb(COLORS["flow"]),
                   arrow_length_ratio=0.3)
 
 

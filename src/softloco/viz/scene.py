@@ -49,6 +49,10 @@ class Solid:
     color: tuple
     body: str
 
+    def world(self, k):
+        """The vertices (nv, 3) in the world frame at frame k (m)."""
+        return (self.poses[k, :3, :3] @ self.vertices.T).T + self.poses[k, :3, 3]
+
 
 @dataclass(frozen=True)
 class Deforming:
@@ -100,8 +104,8 @@ class RunScene:
 
     def world_vertices(self, k):
         """All mesh vertices (n, 3), world frame, at frame k."""
-        parts = [(s.poses[k, :3, :3] @ s.vertices.T).T + s.poses[k, :3, 3] for s in self.solids]
-        return np.concatenate(parts + [d.vertices[k] for d in self.deforming])
+        return np.concatenate([s.world(k) for s in self.solids]
+                              + [d.vertices[k] for d in self.deforming])
 
     def bounds(self):
         """(lower (3,), upper (3,)) world corners of the box holding every mesh at every frame."""
