@@ -88,3 +88,13 @@ def _check_follow(viewer, client, trajectory):
     _wait(lambda: np.allclose(client.camera.look_at, base, rtol=0.0, atol=1e-6),
           what="the camera's move onto the base")
     np.testing.assert_allclose(client.camera.position - client.camera.look_at, offset, atol=1e-6)
+
+
+def test_without_the_browser_the_test_fails_saying_what_to_install(monkeypatch):
+    from tests.viewer import browser
+
+    monkeypatch.setattr(browser, "CHROMIUM", "/nonexistent/chromium")
+    monkeypatch.setattr(browser.shutil, "which", lambda name: None)
+    with pytest.raises(pytest.fail.Exception, match="install Debian's chromium package"):
+        with browser.chromium_page():
+            pass
