@@ -69,6 +69,7 @@ def test_the_export_plays_offline(short_result, tmp_path, capsys):
                 route.abort()
 
         page.route("**/*", refuse)
+        page.on("websocket", lambda socket: requests.append(socket.url))
         for name, page_path in (("drawn", target), ("empty", empty)):
             page.goto(page_path.as_uri())
             page.wait_for_selector("canvas", timeout=60_000)
