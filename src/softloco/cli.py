@@ -158,6 +158,55 @@ def _run_fish(args):
     return 0 if run.trajectory.status == "completed" else 1
 
 
+def _run_eel(args):
+    from softloco.scenarios import eel_swimming
+    from softloco.viz import eel as viz
+
+    parameters = eel_swimming.EelParameters(amplitude=args.amplitude, wavelength=args.wavelength,
+                                            frequency=args.frequency)
+    run = eel_swimming.run(parameters, duration=args.duration, cycles=args.cycles,
+                           segments=args.segments, gauss_points=args.gauss_points,
+                           drag=not args.no_drag,
+                           friction_coefficient=args.friction_coefficient,
+                           form_coefficient=args.form_coefficient, flow_couple=args.flow_couple,
+                           method=args.method, rtol=args.rtol, atol=args.atol,
+                           output=_result_file(args, "eel_swimming"), overwrite=args.overwrite)
+    written = _write_outputs(run, "eel_swimming", args,
+                             _scenario_figures(viz, "eel_swimming", args))
+    _report(f"eel-swimming ({args.segments} segments, {'no' if args.no_drag else 'with'} "
+            f"resistive drag): {run.trajectory.time[-1]:.3f} s simulated in "
+            f"{run.trajectory.statistics.wall_time:.2f} s", run, written)
+    return 0 if run.trajectory.status == "completed" else 1
+
+
+def _add_eel_command(scenarios):
+    eel = scenarios.add_parser(
+        "eel-swimming", help="an eel-like robot swimming from rest by an imposed curvature wave",
+        description="Active anguilliform swimming (eq. 5 shape control): a 0.3 m geometrically "
+                    "exact eel (Kern and Koumoutsakos 2006 body) driven by the curvature of "
+                    "Carling et al. 1998's midline, under elongated-body hydrodynamics "
+                    "(eqs. 43-48) and resistive drag in still water, from rest "
+                    "(docs/eel-swimming.md).")
+    eel.add_argument("--cycles", type=float, default=12, help="tail-beat cycles (default 12)")
+    eel.add_argument("--segments", type=int, default=30, help="beam segments (default 30)")
+    eel.add_argument("--gauss-points", type=int, default=4, help="Gauss points per segment (default 4)")
+    eel.add_argument("--amplitude", type=float, default=0.125,
+                     help="nominal tail amplitude H / L of the wave (default 0.125, Carling's)")
+    eel.add_argument("--wavelength", type=float, default=0.3, help="wavelength, m (default 0.3 = L)")
+    eel.add_argument("--frequency", type=float, default=2.0, help="tail-beat frequency, Hz (default 2)")
+    eel.add_argument("--no-drag", action="store_true",
+                     help="ideal fluid: no skin friction and form drag (the straight swimmer "
+                          "then turns away after some ten cycles)")
+    eel.add_argument("--friction-coefficient", type=float, default=0.01,
+                     help="skin-friction coefficient C_f (default 0.01)")
+    eel.add_argument("--form-coefficient", type=float, default=1.0,
+                     help="cross-flow drag coefficient C_D (default 1)")
+    eel.add_argument("--flow-couple", default="derived", choices=("derived", "none"),
+                     help="the couple of eq. 48 (see docs/physics.md)")
+    _common_run_options(eel, "eel-swimming", 1e-6, "radau")
+    eel.set_defaults(handler=_run_eel)
+
+
 def _model_file(args):
     """The :class:`~softloco.io.modelfile.ModelFile` of ``args.file``: a path, or else the
     name of a shipped model file (``mav-hovering.toml``)."""
@@ -339,6 +388,7 @@ def _add_run_commands(commands):
                       help="add skin friction and form drag (not in the paper)")
     _common_run_options(fish, "dead-fish-kvs", 1e-5, "radau")
     fish.set_defaults(handler=_run_fish)
+    _add_eel_command(scenarios)
 
 
 #: numeric option -> (lowest, highest): the accepted range (lowest excluded for real options,

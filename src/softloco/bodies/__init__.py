@@ -15,14 +15,22 @@ from softloco.bodies.readout import (
     elastic_energy,
     internal_wrench,
 )
-from softloco.bodies.sections import BluntProfile, CircularSection, EllipticProfile, EllipticSection
+from softloco.bodies.sections import (
+    AnguilliformHeight,
+    AnguilliformWidth,
+    BluntProfile,
+    CircularSection,
+    EllipticProfile,
+    EllipticSection,
+)
 from softloco.model.builder import ModelBuilder
 
 # each discretization adds itself to the builder (the model layer imports none of them)
 ModelBuilder.default_discretization = GeometricallyExact
 
 __all__ = [
-    "STRAIN_NAMES", "STRAIN_PRESETS", "Beam", "BeamLayout", "BeamShape", "BluntProfile",
+    "AnguilliformHeight", "AnguilliformWidth", "STRAIN_NAMES", "STRAIN_PRESETS", "Beam",
+    "BeamLayout", "BeamShape", "BluntProfile",
     "EllipticProfile", "CantileverModes",
     "CircularSection", "EllipticSection", "FloatingFrame", "GeometricallyExact", "NumericalModes",
     "RitzPolynomials", "TabulatedModes", "beam_length", "beam_root_frame", "beam_shape",

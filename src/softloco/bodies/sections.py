@@ -164,3 +164,77 @@ class BluntProfile:
         at = [x1] + [a * self.length for a, _ in self.stations]
         size = [self.peak] + [r * self.peak for _, r in self.stations]
         return np.where(X <= x1, rise, np.interp(X, at, size))
+
+
+def _fraction(value, field):
+    """A number in (0, 1) (a fraction of a body's length)."""
+    if not 0.0 < _positive_size(value, field) < 1.0:
+        raise field_error(ModelError, field, value, "must be in (0, 1) (a fraction of length)")
+    return float(value)
+
+
+@dataclass(frozen=True)
+class AnguilliformWidth:
+    """The half-width (m) of the anguilliform body of Kern and Koumoutsakos (2006, J Exp Biol
+    209:4841), at abscissae X (m) along a body of ``length`` L; with ``s = X / L``::
+
+        w(s) / L = sqrt(2 w_h s - s^2)                       0 <= s < w_h   (rounded head)
+                 = w_h - (w_h - w_t) ((s - w_h) / (s_t - w_h))^2   w_h <= s < s_t
+                 = w_t (1 - s) / (1 - s_t)                    s_t <= s <= 1  (pointed tail)
+
+    ``head`` w_h (the head's half-width and the abscissa where it is reached, fraction of L,
+    0.04), ``tail_start`` s_t (0.95), ``tail`` w_t (0.01); sizes below ``tip`` L (0.002) are
+    raised to it, so that the nose and the tail tip keep a (small) section.
+    """
+
+    length: float
+    head: float = 0.04
+    tail_start: float = 0.95
+    tail: float = 0.01
+    tip: float = 0.002
+
+    def __post_init__(self):
+        _positive_size(self.length, "length")
+        head, start = _fraction(self.head, "head"), _fraction(self.tail_start, "tail_start")
+        _fraction(self.tip, "tip")
+        if not head < start or not 0.0 < _fraction(self.tail, "tail") < head:
+            raise field_error(ModelError, "head, tail_start, tail",
+                              (self.head, self.tail_start, self.tail),
+                              "must satisfy head < tail_start and 0 < tail < head")
+
+    def __call__(self, X):
+        s = np.clip(np.asarray(X, dtype=float) / self.length, 0.0, 1.0)
+        wh, st, wt = self.head, self.tail_start, self.tail
+        head = np.sqrt(np.maximum(2.0 * wh * s - s * s, 0.0))
+        body = wh - (wh - wt) * ((s - wh) / (st - wh)) ** 2
+        tail = wt * (1.0 - s) / (1.0 - st)
+        size = np.where(s < wh, head, np.where(s < st, body, tail))
+        return self.length * np.maximum(size, self.tip)
+
+
+@dataclass(frozen=True)
+class AnguilliformHeight:
+    """The half-height (m) of the anguilliform body of Kern and Koumoutsakos (2006): an
+    ellipse ``h(s) / L = peak sqrt(1 - ((s - centre) / centre)^2)``, s = X / L, ``peak`` 0.08
+    and ``centre`` 0.51 (fractions of ``length`` L): ``peak`` L at ``centre`` L, 0.022 L at
+    the tail (a continuous dorsal and ventral fin), raised to ``tip`` L (0.002) near the nose,
+    so that the nose keeps a (small) section."""
+
+    length: float
+    peak: float = 0.08
+    centre: float = 0.51
+    tip: float = 0.002
+
+    def __post_init__(self):
+        _positive_size(self.length, "length")
+        _fraction(self.peak, "peak")
+        _fraction(self.tip, "tip")
+        if not 0.5 <= _fraction(self.centre, "centre"):
+            raise field_error(ModelError, "centre", self.centre,
+                              "must be in [0.5, 1) (the ellipse must span the body)")
+
+    def __call__(self, X):
+        s = np.clip(np.asarray(X, dtype=float) / self.length, 0.0, 1.0)
+        u = (s - self.centre) / self.centre
+        size = self.peak * np.sqrt(np.maximum(1.0 - u * u, 0.0))
+        return self.length * np.maximum(size, self.tip)

@@ -12,6 +12,8 @@ from dataclasses import dataclass
 
 from softloco import loads as _loads
 from softloco.bodies import (
+    AnguilliformHeight,
+    AnguilliformWidth,
     BluntProfile,
     CantileverModes,
     CircularSection,
@@ -210,7 +212,7 @@ FAMILIES = {
     "joint": (FixedJoint, RevoluteJoint, PrismaticJoint, ExponentialJoint),
     "points": (ElongatedBody, LiftingSurface, PointCloud),
     "section": (EllipticSection, CircularSection),
-    "profile": (EllipticProfile, BluntProfile),
+    "profile": (EllipticProfile, BluntProfile, AnguilliformWidth, AnguilliformHeight),
     "discretization": (GeometricallyExact, FloatingFrame),
     "basis": (CantileverModes, RitzPolynomials, TabulatedModes, NumericalModes),
     "flow": _subclasses(_loads, AmbientFlow),
