@@ -6,6 +6,9 @@
    0.437 s of wall time), under 60 us per evaluation.
 2. Hovering MAV, 10 flapping cycles (0.4 s simulated), floating-frame wings. The paper: under 1 s
    per cycle with MATLAB's ode45. Target: under 0.4 s in all.
+3. Swimming eel (softloco run eel-swimming), 10 tail-beat cycles of 0.5 s from rest, 30
+   segments, 4 Gauss points, with resistive drag. Target: faster than real time (wall time per
+   cycle under the 0.5 s period).
 
 For each, the split of one right-hand-side evaluation between its compiled stages, timed one
 by one at a state of the run: tree kinematics, point kinematics, the ambient flow, the loads'
@@ -39,7 +42,7 @@ from softloco.loads.points import (
     new_point_scratch,
     point_load_densities,
 )
-from softloco.scenarios import dead_fish_kvs, mav_hovering
+from softloco.scenarios import dead_fish_kvs, eel_swimming, mav_hovering
 
 FISH_PAPER_SECONDS_PER_PERIOD = 60.0
 MAV_PAPER_SECONDS_PER_CYCLE = 1.0
@@ -149,12 +152,32 @@ def bench_mav(cycles, rtol):
     print(f"  position and twist deviation from an rtol 1e-10 run: {error:.2e} of their range")
 
 
+def bench_eel(cycles, rtol):
+    p = eel_swimming.EelParameters()
+    eel_swimming.run(duration=0.01, segments=30)                    # compile
+    run, wall = _timed(eel_swimming.run, cycles=cycles, segments=30, rtol=rtol, atol=1e-3 * rtol)
+    s = run.trajectory.statistics
+    per_cycle = s.wall_time / cycles
+    print(f"swimming eel, {cycles:g} cycles ({cycles * p.period:.2f} s simulated), 30 segments x 4 "
+          f"Gauss points, Radau IIA rtol {rtol:g}:")
+    print(f"  integration {s.wall_time:.2f} s ({s.steps} steps, {s.rhs_evaluations} evaluations, "
+          f"{1e6 * s.wall_time / max(s.rhs_evaluations, 1):.0f} us per evaluation); run with its "
+          f"metrics {wall:.2f} s")
+    print(f"  per cycle {per_cycle:.3f} s against the period {p.period:g} s: "
+          f"{p.period / per_cycle:.1f}x faster than real time; target faster than real time: "
+          f"{'met' if per_cycle < p.period else 'NOT met'}", flush=True)
+    reference = eel_swimming.run(cycles=cycles, segments=30, rtol=1e-2 * rtol, atol=1e-5 * rtol)
+    print(f"  midline deviation from an rtol {1e-2 * rtol:g} run: "
+          f"{_deviation(run.midline, reference.midline):.2e} of its range", flush=True)
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="smoke run: a fraction of each case")
     args = parser.parse_args()
     bench_fish(0.1 if args.quick else 1.0, rtol=1e-5)
     bench_mav(1 if args.quick else 10, rtol=1e-6)
+    bench_eel(1 if args.quick else 10, rtol=1e-6)
 
 
 if __name__ == "__main__":
