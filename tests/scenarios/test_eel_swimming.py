@@ -26,9 +26,12 @@ def _straight_run(amplitude, speed):
     """No drag, started straight at ``speed``, the wave ramped in over the first cycle, the
     metrics over the next two. A dense body (8000 kg/m^3; Lighthill's theory holds for any
     density) keeps the recoil small and slows the Munk yaw divergence of a straight body in
-    an ideal fluid, so that the cycle means are those of the periodic motion."""
+    an ideal fluid, so that the cycle means are those of the periodic motion. Without the
+    couple of eq. 48, which classical elongated-body theory does not have (with it, the
+    zero-thrust speed is 3.8 % lower at eps = 0.005: docs/eel-swimming.md)."""
     p = eel.EelParameters(amplitude=amplitude, density=8000.0)
     return eel.run(p, cycles=3, measure_cycles=2, segments=16, gauss_points=4, drag=False,
+                   flow_couple="none",
                    initial_speed=speed, rtol=1e-9, atol=1e-12, samples_per_cycle=40).metrics
 
 
@@ -52,8 +55,8 @@ def _zero_thrust(pair):
 
 def test_self_propelled_speed_converges_to_lighthills_zero_thrust_speed(small_amplitude):
     """U* / U_L - 1 = c eps^2 + d: the model's large-amplitude terms vanish as the square of
-    the amplitude eps = H / L. Measured (16 segments): 2.4e-3, 4.0e-3, 1.06e-2, 3.83e-2 at eps
-    = 0.005, 0.01, 0.02, 0.04 (order 1.85 between the last two, c = 22); the limit d = 1.9e-3
+    the amplitude eps = H / L. Measured (16 segments): 2.3e-3, 3.9e-3, 1.04e-2, 3.78e-2 at eps
+    = 0.005, 0.01, 0.02, 0.04 (order 1.86 between the last two, c = 22); the limit d = 1.8e-3
     is the fit of T(U) over the speed bracket (1.9e-3 with (0.64, 0.74) m/s, 2e-4 with (0.56,
     0.64)), not the physics. Tolerances: order 2 +- 0.3, |d| < 3e-3, a gap at eps = 0.01 below
     6e-3 and at 0.04 above 3 |d| (a trend, not noise)."""
@@ -72,7 +75,7 @@ def test_froude_efficiency_tends_to_lighthills(small_amplitude):
     1 - <w^2> / (2 <w h_t>) of the tail's motion (which is (1 + U/V)/2 for a tail moving as a
     pure wave of speed V; the recoil and the growing envelope make it differ here), at the
     slower speed of the thrust law (0.64 m/s, where the thrust is positive). The gap shrinks as
-    eps^2 (measured 5.1e-4, 2.5e-3, 1.08e-2, 4.7e-2 at eps = 0.005 to 0.04: order 2.1 to 2.3;
+    eps^2 (measured 5.3e-4, 2.5e-3, 1.08e-2, 4.7e-2 at eps = 0.005 to 0.04: order 2.1 to 2.3;
     tolerance: order 2 +- 0.3); its limit from a fit linear in eps^2 is -7.9e-4 (the eps^4
     terms; tolerance 1.5e-3), and it is below 3e-3 at eps = 0.01."""
     gaps = np.array([small_amplitude[a][0]["froude_efficiency"]
@@ -85,21 +88,41 @@ def test_froude_efficiency_tends_to_lighthills(small_amplitude):
     assert abs(gaps[0]) < 3e-3
 
 
-def test_actuation_power_is_the_wake_the_stored_energy_and_the_dissipation():
+@pytest.fixture(scope="module")
+def full_gait():
+    """The balances (with their rates) of 1.25 cycles of the full gait from rest, with drag and
+    internal damping, 12 segments."""
+    run = eel.run(eel.EelParameters(), cycles=1.25, segments=12, samples_per_cycle=24)
+    return eel.balances(run.model, run.loads, run.trajectory, rates=True)
+
+
+def test_actuation_power_is_the_wake_the_stored_energy_and_the_dissipation(full_gait):
     """Power balance of eqs. 43-48 in still water, at every sample and term by term: the
     actuators' power sum tau dq equals d/dt (body kinetic + elastic + fluid added-mass kinetic
     energy) + internal damping + wake (eq. 44) + resistive drag. The energy rates are central
     differences of the energies along the recorded accelerations (no integration error enters):
-    measured 1e-9 of the mean power; tolerance 1e-6 of it, the brief's."""
-    p = eel.EelParameters()
-    run = eel.run(p, cycles=1.25, segments=12, samples_per_cycle=24)
-    power = eel.power_split(run.model, run.loads, run.trajectory, rates=True)
+    measured 1.7e-9 of the mean power; tolerance 1e-6 of it."""
+    power = full_gait
     stored = power["kinetic_rate"] + power["elastic_rate"] + power["fluid_rate"]
     losses = power["internal"] + power["wake"] + power["drag"]
     scale = np.abs(power["actuation"]).mean()
     assert np.all(power["wake"] >= 0) and np.all(power["drag"] >= 0)
     assert power["drag"].max() > 1e-2 * scale and power["wake"].max() > 1e-2 * scale
     assert np.abs(power["actuation"] - stored - losses).max() < 1e-6 * scale
+
+
+def test_momentum_of_body_and_fluid_impulse_changes_by_the_propulsive_and_drag_forces(full_gait):
+    """Momentum balance behind the thrust metric: d/dt (body momentum + fluid impulse sum w R
+    (A eta)_f) = propulsive force + drag, at every sample (world axes), the rate by central
+    differences along the recorded accelerations. Measured 1.8e-8 of the largest force;
+    tolerance 1e-6 of it. The propulsive force differs from the tail wrench by the couple of
+    eq. 48 (derived): in the steady default run the tail gives 8.08 mN, the propulsive force
+    7.00 mN, which the mean axial drag balances to 5e-8 N."""
+    balance = full_gait
+    scale = np.abs(balance["propulsion"]).max()
+    residual = balance["momentum_rate"] - balance["propulsion"] - balance["drag_force"]
+    assert np.abs(balance["drag_force"]).max() > 1e-2 * scale
+    assert np.abs(residual).max() < 1e-6 * scale
 
 
 def test_anguilliform_profile():

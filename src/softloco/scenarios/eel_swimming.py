@@ -43,6 +43,7 @@ from softloco.loads.drag import ResistiveDrag
 from softloco.loads.hydrodynamics import ElongatedBodyHydrodynamics
 from softloco.loads.points import resultant
 from softloco.model import ModelBuilder
+from softloco.spatial import exp_se3
 from softloco.state import State
 from softloco.validation import as_number
 
@@ -149,8 +150,8 @@ def loads(p, drag=False, friction_coefficient=0.01, form_coefficient=1.0, flow_c
 @dataclass
 class EelRun:
     """A swimming run: parameters, model, loads, trajectory, midlines (ns, 41, 3) world frame
-    from the nose to the tail tip (:func:`midlines`), centre of mass (ns, 3), the power split
-    (:func:`power_split`) and the metrics (:func:`metrics`)."""
+    from the nose to the tail tip (:func:`midlines`), centre of mass (ns, 3), the power,
+    energy, momentum and force series (:func:`balances`) and the metrics (:func:`metrics`)."""
 
     parameters: EelParameters
     model: object
@@ -183,41 +184,57 @@ def tail_kinematics(model, trajectory):
     return velocity, axis
 
 
-def _stored_energies(model, hydrodynamics, state):
-    """(body kinetic, elastic, fluid added-mass kinetic) energies (J) at ``state``; the fluid's
-    is ``sum_k w_k eta_k^T A_k eta_k / 2`` over the material points k of the hydrodynamic load
-    (section twists eta_k, section added inertia A_k, quadrature weights w_k)."""
-    inv = invariants(model, state)
-    k = forward_kinematics(model, state)
-    motion = hydrodynamics.evaluate(0.0, model, k.body_pose, k.body_twist, state.q, state.dq)[0]
-    points = model.point_set(BEAM)
-    added = hydrodynamics.rows(model)[0].added
-    twist = motion.twist[points.first:points.first + points.count]
-    weight = model.point_table.weight[points.first:points.first + points.count]
-    fluid = 0.5 * np.einsum("k,ki,kij,kj->", weight, twist, added[:points.count], twist)
-    return np.array([inv.kinetic_energy, inv.elastic_energy, fluid])
+class _Sections:
+    """The material points of the hydrodynamic load ``hydrodynamics`` on ``model``: what the
+    energy and momentum balances need of them at one state."""
 
+    def __init__(self, model, hydrodynamics):
+        self.model, self.load = model, hydrodynamics
+        points = model.point_set(hydrodynamics.body)
+        self.first, self.count = points.first, points.count
+        self.added = hydrodynamics.rows(model)[0].added[:points.count]
+        self.weight = model.point_table.weight[points.first:points.first + points.count]
 
-def _shifted(state, acceleration, ddq, h):
-    """The state a time ``h`` (s) along the trajectory through ``state`` with the given base
-    acceleration (6,) and joint accelerations (nv,), to second order (the base pose unchanged:
-    the energies do not depend on it)."""
-    return State(state.base_pose, state.base_twist + h * acceleration,
-                 state.q + h * state.dq + 0.5 * h * h * ddq, state.dq + h * ddq)
+    def at(self, state):
+        """``(stored, momentum, propulsion)`` at ``state``: the energies (3,) J (body kinetic,
+        elastic, fluid ``sum_k w_k eta_k^T A_k eta_k / 2``, eta_k the section twists, A_k the
+        section added inertia, w_k the quadrature weights); the momentum (3,) of the body and
+        the fluid impulse ``sum_k w_k R_k (A_k eta_k)_f`` (world, kg m/s); and the propulsive
+        force (3,) world N: the reactive force less ``-d/dt`` of that impulse, i.e. the tail
+        wrench (eq. 44) and the distributed force excluding the added-mass reaction, plus
+        ``sum_k w_k R_k (Omega_k x (A_k eta_k)_f)`` (zero without the couple of eq. 48)."""
+        model = self.model
+        inv = invariants(model, state)
+        k = forward_kinematics(model, state)
+        motion, scratch = self.load.evaluate(0.0, model, k.body_pose, k.body_twist, state.q,
+                                             state.dq)[:2]
+        rows = slice(self.first, self.first + self.count)
+        eta, R, w = motion.twist[rows], motion.pose[rows, :3, :3], self.weight
+        impulse = np.einsum("kij,kj->ki", self.added, eta)
+        fluid = 0.5 * np.einsum("k,ki,ki->", w, eta, impulse)
+        turning = np.einsum("k,kab,kb->a", w, R, np.cross(eta[:, 3:], impulse[:, :3]))
+        force = resultant(motion, scratch.density, model.point_table.weight, self.first,
+                          self.count + 1, np.zeros(3))[0]
+        momentum = inv.spatial_momentum[:3] + np.einsum("k,kab,kb->a", w, R, impulse[:, :3])
+        return (np.array([inv.kinetic_energy, inv.elastic_energy, fluid]), momentum,
+                force + turning)
 
-
-def energy_rates(model, hydrodynamics, trajectory, index, step=None):
-    """d/dt of the (body kinetic, elastic, fluid kinetic) energies (3,) W at sample ``index``:
-    a central difference of :func:`_stored_energies` over +-``step`` (default 1e-6 of a
-    second-order time scale) along the trajectory's tangent (its recorded accelerations), so
-    of the model's own equations at that state, not of the integrator's path."""
-    state = trajectory.state(index)
-    acceleration, ddq = trajectory.base_acceleration[index], trajectory.ddq[index]
-    rate = max(np.abs(state.dq).max(), 1e-12) / max(np.abs(state.q).max(), 1e-12)
-    h = 1e-6 / max(rate, 1.0) if step is None else step
-    plus = _stored_energies(model, hydrodynamics, _shifted(state, acceleration, ddq, h))
-    minus = _stored_energies(model, hydrodynamics, _shifted(state, acceleration, ddq, -h))
-    return (plus - minus) / (2.0 * h)
+    def rates(self, trajectory, index):
+        """d/dt of the energies (3,) W and of the momentum (3,) N of :meth:`at` at sample
+        ``index``: central differences over a time step of 1e-6 of the strain's time scale
+        along the trajectory's tangent (its recorded accelerations, to second order), so of
+        the model's own equations at that state, free of the integrator's error."""
+        state = trajectory.state(index)
+        acceleration, ddq = trajectory.base_acceleration[index], trajectory.ddq[index]
+        scale = max(np.abs(state.q).max(), 1e-12) / max(np.abs(state.dq).max(), 1e-12)
+        h = 1e-6 * min(scale, 1.0)
+        shifted = [State(state.base_pose @ exp_se3(d * state.base_twist + 0.5 * d * d
+                                                   * acceleration),
+                         state.base_twist + d * acceleration,
+                         state.q + d * state.dq + 0.5 * d * d * ddq, state.dq + d * ddq)
+                   for d in (h, -h)]
+        (e_plus, p_plus, _), (e_minus, p_minus, _) = (self.at(x) for x in shifted)
+        return (e_plus - e_minus) / (2.0 * h), (p_plus - p_minus) / (2.0 * h)
 
 
 def _point_power(load, model, trajectory, index):
@@ -232,18 +249,22 @@ def _point_power(load, model, trajectory, index):
                      np.zeros(3))
 
 
-def power_split(model, run_loads, trajectory, rates=False):
-    """Instantaneous power terms (ns,) W of a run:
+def balances(model, run_loads, trajectory, rates=False):
+    """Instantaneous power, energy, momentum and force series of a run (ns samples):
 
-    ``actuation`` sum tau_j dq_j over the imposed strain joints (the actuators' power);
+    ``actuation`` sum tau_j dq_j over the imposed strain joints (the actuators' power, W);
     ``internal`` dq^T C dq, the joints' Kelvin-Voigt dissipation; ``wake`` the energy shed per
     unit time into the wake, ``-F(l) . eta_r(l)`` (eq. 44); ``drag`` the power dissipated by
-    resistive drag (``-`` its power on the body; zero without); and the stored energies
-    ``kinetic`` (body), ``elastic``, ``fluid`` (added-mass kinetic energy, J), with, when
-    ``rates``, their time derivatives ``kinetic_rate``, ``elastic_rate``, ``fluid_rate``
-    (:func:`energy_rates`). The model's energy balance (eqs. 43-48 in still water: the
-    distributed load's power is ``-d(fluid)/dt``) is
-    ``actuation = kinetic_rate + elastic_rate + fluid_rate + internal + wake + drag``.
+    resistive drag (``-`` its power on the body; zero without); the stored energies
+    ``kinetic`` (body), ``elastic``, ``fluid`` (added-mass kinetic energy, J); ``momentum``
+    (ns, 3) body momentum plus fluid impulse, ``propulsion`` (ns, 3) the propulsive force and
+    ``drag_force`` (ns, 3), world (:meth:`_Sections.at`); with ``rates``, ``kinetic_rate``,
+    ``elastic_rate``, ``fluid_rate`` and ``momentum_rate`` (:meth:`_Sections.rates`).
+
+    Eqs. 43-48 in still water give two balances: energy, ``actuation = kinetic_rate +
+    elastic_rate + fluid_rate + internal + wake + drag`` (the distributed load is ``-A eta_dot
+    + ad*_eta (M_f eta)``: the second term does no work and the first is ``-d/dt`` of the
+    point's added-mass energy); momentum, ``momentum_rate = propulsion + drag_force``.
     """
     hydrodynamics = run_loads[0]
     ns = len(trajectory)
@@ -252,15 +273,19 @@ def power_split(model, run_loads, trajectory, rates=False):
     out = {"actuation": np.einsum("ij,ij->i", trajectory.joint_torque, dq),
            "internal": np.einsum("j,ij,ij->i", damping, dq, dq),
            "wake": -trajectory.load_reports["wake_power"][:, 0],
-           "drag": np.zeros(ns)}
+           "drag": np.zeros(ns), "drag_force": np.zeros((ns, 3))}
     for load in run_loads[1:]:
         out["drag"] -= [_point_power(load, model, trajectory, i)[2] for i in range(ns)]
-    stored = np.array([_stored_energies(model, hydrodynamics, trajectory.state(i))
-                       for i in range(ns)])
-    out["kinetic"], out["elastic"], out["fluid"] = stored.T
+        out["drag_force"] += trajectory.load_reports[f"{load.body}.drag_force"]
+    sections = _Sections(model, hydrodynamics)
+    stored, momentum, propulsion = zip(*(sections.at(trajectory.state(i)) for i in range(ns)),
+                                       strict=True)
+    out["kinetic"], out["elastic"], out["fluid"] = np.array(stored).T
+    out["momentum"], out["propulsion"] = np.array(momentum), np.array(propulsion)
     if rates:
-        rate = np.array([energy_rates(model, hydrodynamics, trajectory, i) for i in range(ns)])
-        out["kinetic_rate"], out["elastic_rate"], out["fluid_rate"] = rate.T
+        energy, force = zip(*(sections.rates(trajectory, i) for i in range(ns)), strict=True)
+        out["kinetic_rate"], out["elastic_rate"], out["fluid_rate"] = np.array(energy).T
+        out["momentum_rate"] = np.array(force)
     return out
 
 
@@ -305,9 +330,10 @@ def metrics(p, model, trajectory, midline, com, power, measure_cycles=1.0):
     centre of mass), Strouhal number 2 f H_tail / U, mean powers (W): actuation, wake,
     internal and drag dissipation, rate of stored energy; cost of transport P / (M U) (J/(kg
     m)) and P / (M g U); Froude efficiency U T / (U T + E) with T the mean reactive thrust and E
-    the wake power. T is the mean tail (wake) force of eq. 44 along the swimming direction: in
-    still water the distributed load of eqs. 43 and 47 is, in world axes, ``-d/dt`` of the
-    fluid impulse ``int R M_f eta dX``, whose mean vanishes over a periodic cycle. Lighthill's
+    the wake power. T is the mean propulsive force along the swimming direction
+    (:meth:`_Sections.at`): the reactive force less ``-d/dt`` of the fluid impulse, whose mean
+    vanishes over a periodic cycle; without the couple of eq. 48 it is the tail wrench of eq.
+    44 alone. Lighthill's
     zero-thrust speed and efficiency from the tail's motion (:func:`lighthill_tail`) and the
     travelling-wave efficiency (1 + U/V) / 2.
     """
@@ -326,7 +352,7 @@ def metrics(p, model, trajectory, midline, com, power, measure_cycles=1.0):
              for name in ("actuation", "wake", "internal", "drag")}
     stored = sum(power[name][window] for name in ("kinetic", "elastic", "fluid"))
     stored_rate = float((stored[-1] - stored[0]) / span)
-    thrust = _cycle_mean(t, trajectory.load_reports["wake_force"][window] @ heading)
+    thrust = _cycle_mean(t, power["propulsion"][window] @ heading)
     useful = speed * thrust
     zero_thrust, efficiency = lighthill_tail(t, *(part[window] for part in tail_kinematics(
         model, trajectory)), heading, speed)
@@ -409,6 +435,6 @@ def run(parameters=None, duration=None, cycles=12.0, segments=30, gauss_points=4
     midline = midlines(model, trajectory)
     com = np.array([invariants(model, trajectory.state(i)).center_of_mass
                     for i in range(len(trajectory))])
-    power = power_split(model, run_loads, trajectory)
+    power = balances(model, run_loads, trajectory)
     return EelRun(p, model, run_loads, trajectory, midline, com, power,
                   metrics(p, model, trajectory, midline, com, power, measure_cycles))
