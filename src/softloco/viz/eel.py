@@ -63,7 +63,7 @@ def plot_speed(run, path):
         at = [int(np.argmin(np.abs(time - t))) for t in np.concatenate(([0.0], ends))]
         mean = [(com[b] - com[a]) @ heading / (time[b] - time[a])
                 for a, b in zip(at[:-1], at[1:], strict=True)]
-        ax.step(time[at[1:]], mean, where="pre", lw=2, label="mean over each cycle")
+        ax.stairs(mean, time[at], baseline=None, lw=2, label="mean over each cycle")
     ax.axhline(p.wave_speed, color="0.5", ls="--", lw=0.8, label="wave speed V")
     ax.set_xlabel("time [s]")
     ax.set_ylabel("forward speed [m/s]")
