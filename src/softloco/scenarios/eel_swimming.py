@@ -333,9 +333,9 @@ def metrics(p, model, trajectory, midline, com, power, measure_cycles=1.0):
     the wake power. T is the mean propulsive force along the swimming direction
     (:meth:`_Sections.at`): the reactive force less ``-d/dt`` of the fluid impulse, whose mean
     vanishes over a periodic cycle; without the couple of eq. 48 it is the tail wrench of eq.
-    44 alone. Lighthill's
-    zero-thrust speed and efficiency from the tail's motion (:func:`lighthill_tail`) and the
-    travelling-wave efficiency (1 + U/V) / 2.
+    44 alone (a negative efficiency: a body faster than its zero-thrust speed, slowing down).
+    Lighthill's zero-thrust speed and efficiency from the tail's motion
+    (:func:`lighthill_tail`) and the travelling-wave efficiency (1 + U/V) / 2.
     """
     time = trajectory.time
     window = _window(time, p.period, measure_cycles)
@@ -403,9 +403,8 @@ def run(parameters=None, duration=None, cycles=12.0, segments=30, gauss_points=4
     an ideal fluid turns away after some ten cycles (the Munk moment, docs/eel-swimming.md);
     ``flow_couple`` as :class:`~softloco.loads.hydrodynamics.ElongatedBodyHydrodynamics`;
     ``initial_speed`` (m/s, head first) starts the body straight at that forward speed
-    instead of at rest; metrics over
-    the last ``measure_cycles`` cycles; integrator, ``output`` and ``overwrite`` as
-    :func:`softloco.simulate`.
+    instead of at rest; metrics over the last ``measure_cycles`` cycles; integrator,
+    ``output`` and ``overwrite`` as :func:`softloco.simulate`.
     """
     p = EelParameters() if parameters is None else parameters
     if not isinstance(p, EelParameters):
