@@ -229,3 +229,18 @@ def test_rigid_lines_and_lifting_surfaces(tmp_path):
         angle = q[model.joint_slice("fin")][0]
         np.testing.assert_allclose(trailing - leading, np.tile(
             0.03 * np.array([-np.sin(angle), 0.0, -np.cos(angle)]), (n, 1)), atol=1e-12)
+
+
+def test_a_uniform_stream_is_drawn_as_equal_arrows_still_water_as_none(short_result, tmp_path):
+    scene, = load_scenes(short_result)
+    step = 2 * scene.size() / 6                 # a 7 x 7 grid spanning twice the model's size
+    np.testing.assert_allclose(scene.arrows.ends - scene.arrows.starts,
+                               np.broadcast_to([-0.6 * step, 0.0, 0.0], scene.arrows.ends.shape),
+                               atol=1e-15)
+    np.testing.assert_allclose(scene.arrows.starts.mean(axis=1), scene.base[:, :3, 3], atol=1e-15)
+    from softloco.scenarios import eel_swimming
+
+    eel_swimming.run(duration=0.01, segments=4, gauss_points=2, output=tmp_path / "eel.h5")
+    eel, = load_scenes(tmp_path / "eel.h5")
+    assert eel.arrows is None and eel.vortices is None and [m.name for m in eel.deforming] == [
+        eel_swimming.BEAM]

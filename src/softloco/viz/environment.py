@@ -5,7 +5,7 @@ hydrodynamic load).
 A result file stores the model's construction (:mod:`softloco.io.construction`) but only a
 textual description of the loads. The loads are rebuilt from what the run wrote besides: the
 text of the model file it ran (``metadata["model_file"]``, written by ``softloco run
-robot.toml``) or the options of one of the paper's scenarios (``metadata["scenario"]``). Any
+robot.toml``) or the options of one of the shipped scenarios (``metadata["scenario"]``). Any
 other run (a user's own ``simulate`` call) has no loads to draw: its bodies are still drawn.
 """
 
@@ -59,4 +59,13 @@ def _fish_loads(scenario):
                                     scenario["form_coefficient"]))
 
 
-_SCENARIOS = {"mav-hovering": _mav_loads, "dead-fish-kvs": _fish_loads}
+def _eel_loads(scenario):
+    from softloco.scenarios import eel_swimming
+
+    p = eel_swimming.EelParameters(**scenario["parameters"])
+    return list(eel_swimming.loads(p, scenario["drag"], scenario["friction_coefficient"],
+                                   scenario["form_coefficient"], scenario["flow_couple"]))
+
+
+_SCENARIOS = {"mav-hovering": _mav_loads, "dead-fish-kvs": _fish_loads,
+              "eel-swimming": _eel_loads}

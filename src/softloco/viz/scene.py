@@ -307,13 +307,15 @@ def _with_flow(scene, loads):
 
 def _arrows(scene, flow, count=7):
     """Velocity arrows on a count x count grid in the world (x, y) plane centred on the base
-    at each frame, spanning twice the model's size; the fastest is 0.6 grid step long."""
+    at each frame, spanning twice the model's size; the fastest is 0.6 grid step long. None
+    for still water or air (no velocity at any frame)."""
     size = scene.size()
     offsets = np.linspace(-size, size, count)
     grid = np.stack(np.meshgrid(offsets, offsets, [0.0], indexing="ij"), axis=-1).reshape(-1, 3)
     starts = scene.base[:, None, :3, 3] + grid[None]
     velocity = np.stack([flow.velocity(points, t) for points, t in
                          zip(starts, scene.time, strict=True)])
-    fastest = float(np.abs(velocity).max())
-    scale = 0.6 * (offsets[1] - offsets[0]) / fastest if fastest > 0 else 0.0
-    return Arrows(starts, starts + scale * velocity)
+    fastest = float(np.linalg.norm(velocity, axis=-1).max())
+    if fastest == 0.0:
+        return None
+    return Arrows(starts, starts + 0.6 * (offsets[1] - offsets[0]) / fastest * velocity)
