@@ -158,6 +158,33 @@ def _run_fish(args):
     return 0 if run.trajectory.status == "completed" else 1
 
 
+def _run_snake(args):
+    from softloco.scenarios import continuum_snake
+    from softloco.viz import snake as viz
+
+    duration = args.duration if args.duration is not None else args.periods * continuum_snake.PERIOD
+    run = continuum_snake.run(duration=duration, method=args.method, rtol=args.rtol,
+                              atol=args.atol, output=_result_file(args, "continuum_snake"),
+                              overwrite=args.overwrite)
+    written = _write_outputs(run, "continuum_snake", args,
+                             _scenario_figures(viz, "continuum_snake", args))
+    _report(f"continuum-snake: {run.trajectory.time[-1]:.3f} s simulated in "
+            f"{run.trajectory.statistics.wall_time:.2f} s", run, written)
+    return 0 if run.trajectory.status == "completed" else 1
+
+
+def _add_snake_command(scenarios):
+    snake = scenarios.add_parser(
+        "continuum-snake", help="PyElastica's continuum snake on an anisotropic frictional plane",
+        description="A 1 m soft rod on the ground driven by a travelling wave of muscle torque, "
+                    "with anisotropic Coulomb friction (the shipped continuum-snake.toml; "
+                    "docs/contact.md compares it with PyElastica).")
+    snake.add_argument("--periods", type=float, default=11.01,
+                       help="torque-wave periods to simulate (2 s each, default 11.01)")
+    _common_run_options(snake, "continuum-snake", 1e-5, "radau")
+    snake.set_defaults(handler=_run_snake)
+
+
 def _model_file(args):
     """The :class:`~softloco.io.modelfile.ModelFile` of ``args.file``: a path, or else the
     name of a shipped model file (``mav-hovering.toml``)."""
@@ -339,6 +366,7 @@ def _add_run_commands(commands):
                       help="add skin friction and form drag (not in the paper)")
     _common_run_options(fish, "dead-fish-kvs", 1e-5, "radau")
     fish.set_defaults(handler=_run_fish)
+    _add_snake_command(scenarios)
 
 
 #: numeric option -> (lowest, highest): the accepted range (lowest excluded for real options,

@@ -7,15 +7,18 @@ docs/integration.md.
 """
 
 from softloco.integrate.beam_laws import (
+    BSplineEnvelope,
     CurvatureWave,
     PolynomialEnvelope,
     TabulatedEnvelope,
     TabulatedStrainField,
+    TorqueWave,
 )
 from softloco.integrate.laws import (
     PD,
     BasePD,
     BeamLaw,
+    BeamTorqueLaw,
     Constant,
     Damper,
     Harmonic,
@@ -31,8 +34,9 @@ from softloco.integrate.runner import DivergenceError, coordinate_names, simulat
 from softloco.integrate.trajectory import Statistics, Trajectory
 
 __all__ = [
-    "PD", "BasePD", "BeamLaw", "Constant", "CurvatureWave", "Damper", "DivergenceError",
+    "PD", "BSplineEnvelope", "BasePD", "BeamLaw", "BeamTorqueLaw", "Constant", "CurvatureWave",
+    "Damper", "DivergenceError",
     "Harmonic", "PolynomialEnvelope", "Spring", "Statistics", "Tabulated", "TabulatedEnvelope",
-    "TabulatedStrainField", "TimeLaw", "TorqueLaw", "TorqueProfile", "Trajectory",
+    "TabulatedStrainField", "TimeLaw", "TorqueLaw", "TorqueProfile", "TorqueWave", "Trajectory",
     "UserMotion", "UserTorque", "coordinate_names", "simulate",
 ]

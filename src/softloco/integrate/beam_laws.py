@@ -23,11 +23,11 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.interpolate import CubicSpline
+from scipy.interpolate import BSpline, CubicSpline
 
 from softloco.bodies.beam import STRAIN_NAMES
 from softloco.errors import ModelError, field_error
-from softloco.integrate.laws import BeamLaw, Harmonic, Tabulated
+from softloco.integrate.laws import BeamLaw, BeamTorqueLaw, Harmonic, Tabulated, TorqueProfile
 from softloco.validation import as_number
 
 
@@ -111,6 +111,35 @@ class TabulatedEnvelope:
         return np.interp(X, self.abscissae, self.values)
 
 
+@dataclass(frozen=True)
+class BSplineEnvelope:
+    """``A(X)``, a clamped cubic B-spline over the beam [0, l] with ``coefficients`` (n >= 4
+    control values, first and last the end values) on n - 2 evenly spaced knots: PyElastica's
+    beta spline of its MuscleTorques (``_bspline``), X scaled by the beam's length."""
+
+    coefficients: tuple
+
+    def __post_init__(self):
+        array = np.asarray(self.coefficients, dtype=float)
+        if array.ndim != 1 or array.size < 4 or not np.all(np.isfinite(array)):
+            raise field_error(ModelError, "coefficients", self.coefficients,
+                              "must be 4 or more finite numbers (the spline's control values)")
+        object.__setattr__(self, "coefficients", tuple(array.tolist()))
+
+    def at(self, X, layout, field):
+        n, length = len(self.coefficients), layout.beam.length
+        knots = np.concatenate([np.zeros(3), np.linspace(0.0, length, n - 2),
+                                np.full(3, length)])
+        return BSpline(knots, np.asarray(self.coefficients), 3, extrapolate=False)(X)
+
+
+def _envelope(amplitude):
+    """An envelope object from a number (uniform) or an envelope."""
+    if isinstance(amplitude, PolynomialEnvelope | TabulatedEnvelope | BSplineEnvelope):
+        return amplitude
+    return PolynomialEnvelope((as_number(amplitude, "amplitude", ModelError),))
+
+
 class CurvatureWave(BeamLaw):
     """A travelling strain wave (shape control, eq. 5), by default of the bending about a::
 
@@ -133,9 +162,7 @@ class CurvatureWave(BeamLaw):
 
     def __init__(self, amplitude, frequency, wavelength, component="bending_a", offset=0.0,
                  ramp=0.0):
-        if not isinstance(amplitude, PolynomialEnvelope | TabulatedEnvelope):
-            amplitude = PolynomialEnvelope((as_number(amplitude, "amplitude", ModelError),))
-        self.amplitude = amplitude
+        self.amplitude = _envelope(amplitude)
         self.frequency = as_number(frequency, "frequency", ModelError)
         self.wavelength = as_number(wavelength, "wavelength", ModelError, minimum=0.0)
         self.component = STRAIN_NAMES[_component(component)]
@@ -203,3 +230,75 @@ class TabulatedStrainField(BeamLaw):
                             axis=1)
         return [(dof, Tabulated(self.times, row, self.bc_type, self.periodic))
                 for (dof, _), row in zip(pairs, rows, strict=True)]
+
+
+#: samples per second per Hz (and at least per ramp) of the linear ramp's spline correction
+_RAMP_SAMPLES = 256
+
+
+class TorqueWave(BeamTorqueLaw):
+    """A travelling wave of muscle torque along a beam (PyElastica's MuscleTorques), keyed by
+    the beam's name in ``torques``: the couple (N m) between the segments at the node X,
+    about the driven strain axis (default a, the lateral bending),
+
+        tau(X, t) = r(t) A(sigma) sin(2 pi frequency t - 2 pi sigma / wavelength + phase),
+
+    ``sigma = X`` or, with ``from_tip``, ``sigma = l - X`` (PyElastica counts its spline and
+    wave from the rod's last node), and the linear ramp ``r(t) = min(1, t / ramp)`` (1 if
+    ``ramp = 0``). At the strain joint of node X_k standing for the length L_k the generalized
+    force on the strain coordinate (the mean curvature, 1/m) is ``tau(X_k, t) L_k``; a
+    PyElastica couple +T on element k and -T on element k-1 is this torque at node k.
+
+    Parameters
+    ----------
+    amplitude : float or envelope    A (N m): a number (uniform), a BSplineEnvelope (the beta
+                                     spline), a PolynomialEnvelope or a TabulatedEnvelope, of
+                                     sigma (m).
+    frequency : float                Hz (PyElastica: 1 / period).
+    wavelength : float               m (> 0; PyElastica: 2 pi / wave_number).
+    phase : float                    rad.
+    ramp : float                     s (>= 0).
+    from_tip : bool                  measure sigma from the tip (X = l).
+    component : str or int           the strain component driven (default ``"bending_a"``).
+    """
+
+    def __init__(self, amplitude, frequency, wavelength, phase=0.0, ramp=0.0, from_tip=False,
+                 component="bending_a"):
+        self.amplitude = _envelope(amplitude)
+        self.frequency = as_number(frequency, "frequency", ModelError)
+        self.wavelength = as_number(wavelength, "wavelength", ModelError, minimum=0.0)
+        self.phase = as_number(phase, "phase", ModelError)
+        self.ramp = as_number(ramp, "ramp", ModelError, minimum=0.0, inclusive=True)
+        if not isinstance(from_tip, bool):
+            raise field_error(ModelError, "from_tip", from_tip, "must be true or false")
+        self.from_tip = from_tip
+        self.component = STRAIN_NAMES[_component(component)]
+
+    def _ramp_correction(self, amplitude, phase):
+        """The torque profile ``amplitude (t / ramp - 1) sin(omega t + phase)`` on [0, ramp],
+        zero after: added to the unramped harmonic it gives the linear ramp (a C2 spline
+        through 256 samples per period and per ramp, within 1e-7 of the largest torque)."""
+        omega = 2.0 * math.pi * self.frequency
+        count = 1 + int(math.ceil(_RAMP_SAMPLES * max(1.0, self.ramp * abs(self.frequency))))
+        t = np.linspace(0.0, self.ramp, count)
+        return TorqueProfile(Tabulated(t, amplitude * (t / self.ramp - 1.0)
+                                       * np.sin(omega * t + phase)))
+
+    def joint_torques(self, model, layout, field):
+        """Per strain joint: the harmonic ``tau(X_k) L_k`` and, with a ramp, its correction."""
+        pairs = _joint_coordinates(model, layout, STRAIN_NAMES.index(self.component), field)
+        X = np.array([x for _, x in pairs])
+        sigma = layout.beam.length - X if self.from_tip else X
+        amplitude = self.amplitude.at(sigma, layout, field) * np.array(layout.joint_lengths)
+        laws = []
+        for (dof, _), a, s in zip(pairs, amplitude, sigma, strict=True):
+            phase = self.phase - 2.0 * math.pi * s / self.wavelength
+            laws.append((dof, TorqueProfile(Harmonic(a, self.frequency, phase - 0.5 * math.pi))))
+            if self.ramp > 0.0:
+                laws.append((dof, self._ramp_correction(a, phase)))
+        return laws
+
+    def describe(self):
+        return {"law": "TorqueWave", "amplitude": vars(self.amplitude),
+                "frequency": self.frequency, "wavelength": self.wavelength, "phase": self.phase,
+                "ramp": self.ramp, "from_tip": self.from_tip, "component": self.component}

@@ -392,6 +392,17 @@ class BeamLaw:
         return {"law": type(self).__name__, **{k: _jsonable(v) for k, v in vars(self).items()}}
 
 
+class BeamTorqueLaw(BeamLaw):
+    """Base class of the torque laws along a whole geometrically exact beam (a muscle torque
+    wave, :class:`~softloco.integrate.beam_laws.TorqueWave`), keyed by the beam's name in
+    ``torques``. A subclass gives :meth:`joint_torques`: one torque law per strain joint, the
+    generalized force on its coordinate."""
+
+    def joint_torques(self, model, layout, field):
+        """``[(coordinate index in q, TorqueLaw or TimeLaw), ...]`` for the beam of ``layout``."""
+        raise NotImplementedError
+
+
 def _jsonable(value):
     if isinstance(value, np.ndarray):
         return value.tolist()
@@ -665,6 +676,9 @@ def _motion_laws(model, key, laws, field):
 
 
 def _beam_law(law, field):
+    if isinstance(law, BeamTorqueLaw):
+        raise field_error(ModelError, field, law.describe(), "is a whole-beam torque law: key "
+                          "it by the beam's name in torques")
     if not isinstance(law, BeamLaw):
         raise field_error(ModelError, field, law, "must be a whole-beam law (CurvatureWave, "
                           "TabulatedStrainField) or a list of them")
@@ -673,7 +687,16 @@ def _beam_law(law, field):
 
 def _joint_torques(builder, model, key, laws, imposed, field):
     """Add the torque ``laws`` of ``torques[key]`` on the torque-driven coordinates of ``key``
-    (``imposed`` (nv,) marks the imposed ones)."""
+    (``imposed`` (nv,) marks the imposed ones); whole-beam torque laws on a beam's joints."""
+    if key in model.beams and all(isinstance(law, BeamTorqueLaw) for law in laws):
+        pairs = [pair for law in laws
+                 for pair in law.joint_torques(model, model.beams[key], field)]
+        for dof, law in pairs:
+            if imposed[dof]:
+                raise field_error(ModelError, "torques", key,
+                                  "the beam's strain is imposed; its torques are computed")
+            builder.torque(law, dof, field)
+        return
     for dof in _coordinates(model, key, "torques",
                             f", or the reference body {model.body_names[0]!r} (BasePD)"):
         if imposed[dof]:

@@ -26,7 +26,7 @@ from softloco.bodies import (
 from softloco.bodies.beam import Beam
 from softloco.integrate import beam_laws as _beam_laws
 from softloco.integrate import laws as _laws
-from softloco.integrate.beam_laws import PolynomialEnvelope, TabulatedEnvelope
+from softloco.integrate.beam_laws import BSplineEnvelope, PolynomialEnvelope, TabulatedEnvelope
 from softloco.loads.flows import AmbientFlow
 from softloco.loads.points import PointLoad
 from softloco.model.inertia import RigidInertia
@@ -217,7 +217,7 @@ FAMILIES = {
     "load": _subclasses(_loads, PointLoad),
     "beam": (Beam,),
     "inertia": (RigidInertia,),
-    "envelope": (PolynomialEnvelope, TabulatedEnvelope),
+    "envelope": (PolynomialEnvelope, TabulatedEnvelope, BSplineEnvelope),
 }
 
 #: keys whose object is of a family other than their name's; an object under any other key

@@ -5,6 +5,7 @@ Gravity belongs to the model (``ModelBuilder(gravity=...)``) and is not a load o
 
 from softloco.loads.aerodynamics import QuasiSteadyAerodynamics, force_coefficients
 from softloco.loads.beam_loads import DistributedLoad, TipLoad
+from softloco.loads.contact import GroundContact
 from softloco.loads.drag import ResistiveDrag
 from softloco.loads.flows import (
     AmbientFlow,
@@ -18,6 +19,6 @@ from softloco.loads.hydrodynamics import ElongatedBodyHydrodynamics, elliptic_ad
 from softloco.loads.interface import sum_loads
 
 __all__ = ["AmbientFlow", "CallableFlow", "DistributedLoad", "ElongatedBodyHydrodynamics",
-           "FlowSample", "GriddedFlow", "KarmanVortexStreet", "QuasiSteadyAerodynamics",
+           "FlowSample", "GriddedFlow", "GroundContact", "KarmanVortexStreet", "QuasiSteadyAerodynamics",
            "ResistiveDrag", "TipLoad", "UniformFlow", "elliptic_added_mass", "force_coefficients",
            "sum_loads"]

@@ -208,3 +208,86 @@ def aerodynamic_density(i, row, pose, twist, coef, scalars, velocity, added, wor
     for a in range(6):
         out[a] += load[a] - (added[row, a, 0] * spin0 + added[row, a, 1] * spin1
                              + added[row, a, 2] * spin2)
+
+
+@numba.njit(cache=True, inline="always")
+def _contact_offset(pose, i, coef, row, N0, N1, N2, radius):
+    """The lowest point of section i towards the plane of unit normal N (world): its offset x
+    (world, from the section's centre) and its distance h to the centre along -N. The section
+    is an ellipse of half-axes ``coef[row, 0]`` along n and ``coef[row, 1]`` along a (its
+    support ``sqrt(a^2 (N.n)^2 + b^2 (N.a)^2)``), swept by a sphere of ``radius``."""
+    a, b = coef[row, 0], coef[row, 1]
+    mn = N0 * pose[i, 0, 1] + N1 * pose[i, 1, 1] + N2 * pose[i, 2, 1]
+    ma = N0 * pose[i, 0, 2] + N1 * pose[i, 1, 2] + N2 * pose[i, 2, 2]
+    support = math.sqrt(a * a * mn * mn + b * b * ma * ma)
+    cn = a * a * mn / support if support > 0.0 else 0.0
+    ca = b * b * ma / support if support > 0.0 else 0.0
+    x0 = -radius * N0 - cn * pose[i, 0, 1] - ca * pose[i, 0, 2]
+    x1 = -radius * N1 - cn * pose[i, 1, 1] - ca * pose[i, 1, 2]
+    x2 = -radius * N2 - cn * pose[i, 2, 1] - ca * pose[i, 2, 2]
+    return x0, x1, x2, support + radius
+
+
+@numba.njit(cache=True, inline="always")
+def _coefficient(kinetic, static, blend):
+    """The friction coefficient at the Stribeck blend ``exp(-(|u| / v_s)^2)``: from the
+    static one at rest (when it exceeds the kinetic one) to the kinetic one in sliding."""
+    return kinetic + (max(static, kinetic) - kinetic) * blend
+
+
+@numba.njit(cache=True, inline="always")
+def contact_density(i, row, pose, twist, coef, scalars, out, info):
+    """Ground-contact density (:mod:`softloco.loads.contact`) at point i, its frame about its
+    centre: a penalty normal force ``max(0, k delta - c v_n)`` on the penetration ``delta`` of
+    the section's lowest point below the plane, and regularized anisotropic Coulomb friction
+    at that point. ``scalars`` = (N (3, unit, world), N . origin (m), k, c, v_eps, v_s, sphere
+    radius); ``coef[row]`` = (half-axes a, b (m), kinetic forward, backward, lateral, static
+    forward, backward, lateral coefficients). ``info[i]`` gets (delta (m), normal force density,
+    axial and lateral slip velocities (m/s))."""
+    N0, N1, N2 = scalars[0], scalars[1], scalars[2]
+    x0, x1, x2, reach = _contact_offset(pose, i, coef, row, N0, N1, N2, scalars[8])
+    delta = reach + scalars[3] - (N0 * pose[i, 0, 3] + N1 * pose[i, 1, 3] + N2 * pose[i, 2, 3])
+    for a in range(6):
+        out[a] = 0.0
+    info[i, 0], info[i, 1], info[i, 2], info[i, 3] = delta, 0.0, 0.0, 0.0
+    if delta <= 0.0:
+        return
+    # velocity of the contact point, world: R V + (R W) x x
+    v0, v1, v2 = _times(pose, i, twist[i, 0], twist[i, 1], twist[i, 2])
+    w0, w1, w2 = _times(pose, i, twist[i, 3], twist[i, 4], twist[i, 5])
+    v0 += w1 * x2 - w2 * x1
+    v1 += w2 * x0 - w0 * x2
+    v2 += w0 * x1 - w1 * x0
+    vn = N0 * v0 + N1 * v1 + N2 * v2
+    normal = scalars[4] * delta - scalars[5] * vn
+    if normal <= 0.0:                      # separating faster than the spring pushes: no force
+        return
+    # axial direction: the section's s axis projected on the plane; lateral = N x axial
+    s0, s1, s2 = pose[i, 0, 0], pose[i, 1, 0], pose[i, 2, 0]
+    sn = N0 * s0 + N1 * s1 + N2 * s2
+    t0, t1, t2 = s0 - sn * N0, s1 - sn * N1, s2 - sn * N2
+    norm = math.sqrt(t0 * t0 + t1 * t1 + t2 * t2)
+    if norm < 1e-12:                       # s along the normal: take the n axis
+        s0, s1, s2 = pose[i, 0, 1], pose[i, 1, 1], pose[i, 2, 1]
+        sn = N0 * s0 + N1 * s1 + N2 * s2
+        t0, t1, t2 = s0 - sn * N0, s1 - sn * N1, s2 - sn * N2
+        norm = math.sqrt(t0 * t0 + t1 * t1 + t2 * t2)
+    t0, t1, t2 = t0 / norm, t1 / norm, t2 / norm
+    l0, l1, l2 = N1 * t2 - N2 * t1, N2 * t0 - N0 * t2, N0 * t1 - N1 * t0
+    ut = v0 * t0 + v1 * t1 + v2 * t2
+    ul = v0 * l0 + v1 * l1 + v2 * l2
+    speed2 = ut * ut + ul * ul
+    blend = math.exp(-speed2 / (scalars[7] * scalars[7])) if scalars[7] > 0.0 else 0.0
+    forward = ut > 0.0
+    mt = _coefficient(coef[row, 2] if forward else coef[row, 3],
+                      coef[row, 5] if forward else coef[row, 6], blend)
+    ml = _coefficient(coef[row, 4], coef[row, 7], blend)
+    scale = normal / math.sqrt(speed2 + scalars[6] * scalars[6])
+    ft, fl = -scale * mt * ut, -scale * ml * ul
+    f0 = normal * N0 + ft * t0 + fl * l0
+    f1 = normal * N1 + ft * t1 + fl * l1
+    f2 = normal * N2 + ft * t2 + fl * l2
+    out[0], out[1], out[2] = _to_section(pose, i, f0, f1, f2)
+    out[3], out[4], out[5] = _to_section(pose, i, x1 * f2 - x2 * f1, x2 * f0 - x0 * f2,
+                                         x0 * f1 - x1 * f0)
+    info[i, 1], info[i, 2], info[i, 3] = normal, ut, ul

@@ -1,10 +1,10 @@
 """Point loads: loads as compiled per-point functions over a model's material points.
 
 A point load (:class:`PointLoad`: ``ElongatedBodyHydrodynamics``, ``ResistiveDrag``,
-``QuasiSteadyAerodynamics``, ``TipLoad``, ``DistributedLoad``) acts on the material points of
-one or several bodies or beams (:mod:`softloco.model.points`). At each point it is a function
-of the point's kinematics (:class:`~softloco.dynamics.points.PointMotion`), of the ambient flow
-there
+``QuasiSteadyAerodynamics``, ``TipLoad``, ``DistributedLoad``, ``GroundContact``) acts on the
+material points of one or several bodies or beams (:mod:`softloco.model.points`). At each
+point it is a function of the point's kinematics
+(:class:`~softloco.dynamics.points.PointMotion`), of the ambient flow there
 (:func:`softloco.loads.flows.flow_into`) and of constant parameters; it returns a wrench
 density and an added inertia density in the point frame, which
 :func:`softloco.dynamics.points.project_point_loads` integrates onto the bodies and modes.
@@ -35,13 +35,14 @@ from softloco.loads.flows import compilable, empty_flow_table, flow_into, flow_t
 from softloco.loads.kernels import (
     WORK_ROWS,
     aerodynamic_density,
+    contact_density,
     drag_density,
     hydrodynamic_density,
     wake_wrench,
     wrench_density,
 )
 
-LOAD_HYDRODYNAMICS, LOAD_DRAG, LOAD_AERODYNAMICS, LOAD_WRENCH = 0, 1, 2, 3
+LOAD_HYDRODYNAMICS, LOAD_DRAG, LOAD_AERODYNAMICS, LOAD_WRENCH, LOAD_CONTACT = 0, 1, 2, 3, 4
 #: columns of LoadTable.scalars and LoadTable.coef
 SCALAR_COLUMNS, COEF_COLUMNS = 12, 8
 
@@ -171,7 +172,7 @@ class PointScratch(NamedTuple):
     positions (np, 3), velocity (np, 3), gradient (np, 3, 3), rate (np, 3): the flow at the
     points, world axes; density (np, 6), added (np, 6, 6): summed over the loads, point frames;
     info (np, 4): what a load reports per point (aerodynamics: angle of attack, lift and drag
-    per unit span).
+    per unit span; ground contact: penetration, normal force density, axial and lateral slip).
     """
 
     positions: np.ndarray
@@ -253,6 +254,10 @@ def point_load_densities(loads, motion, t, gravity, scratch):
                 drag_density(i, c, pose, twist, coef, velocity, out)
             elif kind == LOAD_WRENCH:
                 wrench_density(i, c, pose, coef, scalars[0] != 0.0, out)
+            elif kind == LOAD_CONTACT:
+                if k == count:
+                    continue
+                contact_density(i, c, pose, twist, coef, scalars, out, info)
             else:
                 if k == count:
                     continue

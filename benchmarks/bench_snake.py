@@ -1,0 +1,168 @@
+"""The continuum snake side by side with PyElastica, in one process on this machine.
+
+PyElastica's continuum snake example (PyElastica 1.0 API) with the parameters of
+``softloco run continuum-snake``: a 1 m Cosserat rod (radius 0.025 m, density 1000 kg/m^3,
+E = 1e7 Pa, G = E / 1.5), gravity, its rod-plane contact with anisotropic friction
+(k = 1, nu = 1e-6, kinetic (mu, 1.5 mu, 2 mu), mu = L / (T^2 g Fr), Fr = 0.1, no static
+friction), MuscleTorques (beta spline 17.4, 48.5, 5.4, 14.7 N m, wavelength 0.97 m, period
+2 s, ramped over one period), its analytical linear damper (2e-3 1/s) and its fixed-step
+PositionVerlet, 11.01 periods, recorded at 60 frames per second. softloco runs the shipped
+``continuum-snake.toml`` (a planar Kirchhoff beam with the penalty ground contact, Radau).
+
+Printed: for each run the mean forward and lateral velocities as PyElastica's post-processing
+computes them (``softloco.scenarios.continuum_snake.projected_velocity``), the wall time and
+the steps; a convergence study of each code (PyElastica: time step and elements; softloco:
+tolerance, segments, contact points per segment and the friction regularization), the relative
+difference of the mean forward velocities of the finest runs and the ratio of wall times at
+comparable accuracy. Numba compilation is excluded (a warm-up run of each code first).
+
+Usage::
+
+    python benchmarks/bench_snake.py            # full (about 15 minutes on a loaded machine)
+    python benchmarks/bench_snake.py --quick    # smoke run (CI): both codes over 0.5 s
+"""
+
+import argparse
+import re
+import time
+
+import numpy as np
+
+from softloco.io.modelfile import loads_model_file
+from softloco.scenarios import continuum_snake as snake
+from softloco.scenarios.files import scenario_file
+
+LENGTH, RADIUS, DENSITY, YOUNG = 1.0, 0.025, 1000.0, 1e7
+GRAVITY, PERIOD, FROUDE = -9.80665, 2.0, 0.1
+SPLINE, WAVELENGTH = np.array([17.4, 48.5, 5.4, 14.7]), 0.97
+FINAL_TIME = 11.01 * PERIOD
+
+
+def pyelastica_snake(n_elem=50, dt=1e-4, final_time=FINAL_TIME):
+    """PyElastica's example: ``(times, com positions, com velocities, wall time (s), steps)``,
+    recorded every ``int(1 / (60 dt))`` steps as its callback does."""
+    import elastica as ea
+
+    class Simulator(ea.BaseSystemCollection, ea.Constraints, ea.Forcing, ea.Damping,
+                    ea.CallBacks, ea.Contact):
+        pass
+
+    class Recorder(ea.CallBackBaseClass):
+        def __init__(self, step_skip, record):
+            super().__init__()
+            self.every, self.record = step_skip, record
+
+        def make_callback(self, system, time, current_step):
+            if current_step % self.every == 0:
+                self.record["time"].append(time)
+                self.record["com"].append(system.compute_position_center_of_mass())
+                self.record["velocity"].append(system.compute_velocity_center_of_mass())
+
+    sim = Simulator()
+    normal = np.array([0.0, 1.0, 0.0])
+    rod = ea.CosseratRod.straight_rod(n_elem, np.zeros(3), np.array([0.0, 0.0, 1.0]), normal,
+                                      LENGTH, RADIUS, DENSITY, youngs_modulus=YOUNG,
+                                      shear_modulus=YOUNG / 1.5)
+    sim.append(rod)
+    sim.add_forcing_to(rod).using(ea.GravityForces, acc_gravity=np.array([0.0, GRAVITY, 0.0]))
+    sim.add_forcing_to(rod).using(ea.MuscleTorques, base_length=LENGTH, b_coeff=SPLINE,
+                                  period=PERIOD, wave_number=2.0 * np.pi / WAVELENGTH,
+                                  phase_shift=0.0, rest_lengths=rod.rest_lengths,
+                                  ramp_up_time=PERIOD, direction=normal, with_spline=True)
+    plane = ea.Plane(plane_origin=np.array([0.0, -RADIUS, 0.0]), plane_normal=normal)
+    sim.append(plane)
+    mu = LENGTH / (PERIOD**2 * abs(GRAVITY) * FROUDE)
+    sim.detect_contact_between(rod, plane).using(
+        ea.RodPlaneContactWithAnisotropicFriction, k=1.0, nu=1e-6, slip_velocity_tol=1e-8,
+        static_mu_array=np.zeros(3), kinetic_mu_array=np.array([mu, 1.5 * mu, 2.0 * mu]))
+    sim.dampen(rod).using(ea.AnalyticalLinearDamper, damping_constant=2e-3, time_step=dt)
+    record = {"time": [], "com": [], "velocity": []}
+    sim.collect_diagnostics(rod).using(Recorder, step_skip=int(1.0 / (60.0 * dt)),
+                                       record=record)
+    sim.finalize()
+    steps = int(final_time / dt)
+    start = time.perf_counter()
+    ea.integrate(ea.PositionVerlet(), sim, final_time, steps, progress_bar=False)
+    wall = time.perf_counter() - start
+    return (np.array(record["time"]), np.array(record["com"]), np.array(record["velocity"]),
+            wall, steps)
+
+
+def softloco_snake(times, segments=50, gauss_points=1, slip_velocity=None, **settings):
+    """softloco's shipped model at the sample ``times``: ``(com positions, com velocities,
+    wall time (s), steps, status)``."""
+    spec = snake.snake_file(segments, gauss_points)
+    if slip_velocity is not None:
+        path = scenario_file("continuum-snake")
+        text = re.sub(r"slip_velocity = [0-9.e+-]+", f"slip_velocity = {slip_velocity!r}",
+                      spec.text)
+        spec = loads_model_file(text, str(path), path.parent)
+    trajectory = spec.simulate(duration=float(times[-1]), sample_times=times, samples=None,
+                               **settings)
+    position, velocity = snake.com_series(spec.model, trajectory)
+    return (position, velocity, trajectory.statistics.wall_time, trajectory.statistics.steps,
+            trajectory.status)
+
+
+def _means(times, position, velocity):
+    _, _, forward, lateral = snake.projected_velocity(times, position, velocity, PERIOD)
+    return forward, lateral
+
+
+def _row(code, case, forward, lateral, wall, steps):
+    print(f"  {code:<10} {case:<34} forward {forward:+.6f} m/s  lateral {lateral:+.6f} m/s  "
+          f"wall {wall:8.2f} s  steps {steps}")
+
+
+def quick():
+    """Both codes over 0.5 s (the ramp): the lateral travel of the centre of mass and the wall
+    times (compilation included on a first run of softloco)."""
+    duration, dt = 0.5, 1e-4
+    times, com, _, wall_e, steps = pyelastica_snake(dt=dt, final_time=duration)
+    position, _, wall_s, steps_s, status = softloco_snake(times, rtol=1e-5)
+    print(f"quick: {duration} s of the ramp; centre of mass travel (x, z), m")
+    print(f"  PyElastica (dt {dt:g})  {com[-1, 0] - com[0, 0]:+.6e} {com[-1, 2] - com[0, 2]:+.6e}"
+          f"  wall {wall_e:.2f} s, {steps} steps")
+    print(f"  softloco (radau 1e-5)  {position[-1, 0] - position[0, 0]:+.6e} "
+          f"{position[-1, 2] - position[0, 2]:+.6e}  wall {wall_s:.2f} s, {steps_s} steps, "
+          f"{status}")
+
+
+def full():
+    print(f"continuum snake, {FINAL_TIME} s simulated (11.01 periods)")
+    results = {}
+    for n_elem, dt in ((50, 1e-4), (50, 5e-5), (100, 5e-5)):
+        times, com, velocity, wall, steps = pyelastica_snake(n_elem, dt)
+        forward, lateral = _means(times, com, velocity)
+        results[("PyElastica", n_elem, dt)] = (forward, wall, times)
+        _row("PyElastica", f"{n_elem} elements, dt {dt:g} s", forward, lateral, wall, steps)
+    times = results[("PyElastica", 50, 1e-4)][2]
+    softloco_snake(times[:31], rtol=1e-5)                         # warm-up (compilation)
+    for segments, gauss, rtol, slip in ((50, 1, 1e-5, None), (50, 1, 1e-6, None),
+                                        (50, 3, 1e-5, None), (100, 1, 1e-5, None),
+                                        (50, 1, 1e-5, 1e-5)):
+        position, velocity, wall, steps, status = softloco_snake(
+            times, segments, gauss, slip, rtol=rtol, atol=rtol * 1e-3)
+        forward, lateral = _means(times, position, velocity)
+        results[("softloco", segments, gauss, rtol, slip)] = (forward, wall, times)
+        case = (f"{segments} segm., {gauss} pt/segm., rtol {rtol:g}"
+                + (f", v_eps {slip:g}" if slip else ""))
+        _row("softloco", case + ("" if status == "completed" else f" {status}"), forward,
+             lateral, wall, steps)
+    reference = results[("PyElastica", 100, 5e-5)][0]
+    ours = results[("softloco", 50, 1, 1e-5, None)]
+    theirs = results[("PyElastica", 50, 1e-4)]
+    print(f"relative difference of the mean forward velocities (softloco 50 segm. rtol 1e-5 "
+          f"against PyElastica 100 elements, dt 5e-5): {ours[0] / reference - 1.0:+.4f}")
+    print(f"wall-time ratio PyElastica (50 elements, dt 1e-4) / softloco (50 segm., rtol 1e-5): "
+          f"{theirs[1] / ours[1]:.1f}")
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--quick", action="store_true", help="smoke run (CI)")
+    (quick if parser.parse_args().quick else full)()
+
+
+if __name__ == "__main__":
+    main()
