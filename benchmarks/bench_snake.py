@@ -89,8 +89,9 @@ def pyelastica_snake(n_elem=50, dt=1e-4, final_time=FINAL_TIME):
 
 
 def softloco_snake(times, segments=50, gauss_points=1, slip_velocity=None, **settings):
-    """softloco's shipped model at the sample ``times``: ``(com positions, com velocities,
-    wall time (s), steps, status)``."""
+    """softloco's shipped model at the sample ``times``, with ``segments``, ``gauss_points``
+    contact points per segment and the friction regularization ``slip_velocity`` (m/s; the
+    file's if None): ``(com positions, com velocities, wall time (s), steps, status)``."""
     spec = snake.snake_file(segments, gauss_points)
     if slip_velocity is not None:
         path = scenario_file("continuum-snake")
@@ -104,58 +105,89 @@ def softloco_snake(times, segments=50, gauss_points=1, slip_velocity=None, **set
             trajectory.status)
 
 
+#: the window of the comparison when a run does not last (PyElastica's diverge): whole periods
+#: after the ramp and the start of the gait
+WINDOW = (2.0 * PERIOD, 5.0 * PERIOD)
+
+
+def window_speed(times, position, window=WINDOW):
+    """Mean speed (m/s) of the centre of mass over ``window`` (s, whole periods: the lateral
+    oscillation cancels), ``|com(t1) - com(t0)| / (t1 - t0)``; NaN if the run did not last."""
+    i0, i1 = (int(np.searchsorted(times, t)) for t in window)
+    if i1 >= len(times) or not np.all(np.isfinite(position[i0:i1 + 1])):
+        return float("nan")
+    return float(np.linalg.norm(position[i1] - position[i0]) / (times[i1] - times[i0]))
+
+
 def _means(times, position, velocity):
+    """PyElastica's mean forward and lateral velocities, NaN for a run that diverged."""
+    if not np.all(np.isfinite(position)):
+        return float("nan"), float("nan")
     _, _, forward, lateral = snake.projected_velocity(times, position, velocity, PERIOD)
     return forward, lateral
 
 
-def _row(code, case, forward, lateral, wall, steps):
-    print(f"  {code:<10} {case:<34} forward {forward:+.6f} m/s  lateral {lateral:+.6f} m/s  "
-          f"wall {wall:8.2f} s  steps {steps}")
+def _diverged(times, position):
+    bad = np.flatnonzero(~np.isfinite(position).all(axis=1))
+    return "" if bad.size == 0 else f"  diverged at t = {times[bad[0]]:.2f} s"
+
+
+def _row(code, case, times, position, velocity, wall, steps, status=""):
+    forward, lateral = _means(times, position, velocity)
+    window = window_speed(times, position)
+    print(f"  {code:<10} {case:<34} forward {forward:+.5f}  lateral {lateral:+.5f}  "
+          f"{WINDOW[0]:g}-{WINDOW[1]:g} s {window:.5f} m/s  wall {wall:7.1f} s  steps {steps}"
+          f"{_diverged(times, position)}{status}")
+    return forward, window, wall
 
 
 def quick():
-    """Both codes over 0.5 s (the ramp): the lateral travel of the centre of mass and the wall
-    times (compilation included on a first run of softloco)."""
+    """Both codes over 0.5 s (the ramp): the centre of mass's travel and the wall times
+    (compilation included on a first run of softloco)."""
     duration, dt = 0.5, 1e-4
     times, com, _, wall_e, steps = pyelastica_snake(dt=dt, final_time=duration)
-    position, _, wall_s, steps_s, status = softloco_snake(times, rtol=1e-5)
+    position, _, wall_s, steps_s, status = softloco_snake(times)
     print(f"quick: {duration} s of the ramp; centre of mass travel (x, z), m")
     print(f"  PyElastica (dt {dt:g})  {com[-1, 0] - com[0, 0]:+.6e} {com[-1, 2] - com[0, 2]:+.6e}"
           f"  wall {wall_e:.2f} s, {steps} steps")
-    print(f"  softloco (radau 1e-5)  {position[-1, 0] - position[0, 0]:+.6e} "
+    print(f"  softloco (the file's)  {position[-1, 0] - position[0, 0]:+.6e} "
           f"{position[-1, 2] - position[0, 2]:+.6e}  wall {wall_s:.2f} s, {steps_s} steps, "
           f"{status}")
 
 
+#: PyElastica's runs: (elements, time step s)
+PYELASTICA_CASES = ((50, 1e-4), (50, 5e-5), (50, 2.5e-5))
+#: softloco's runs: (segments, contact points per segment, v_eps m/s, RK4 step s)
+SOFTLOCO_CASES = ((10, 1, 1e-2, 5e-4), (20, 1, 1e-2, 5e-4), (20, 1, 3e-3, 5e-4),
+                  (20, 1, 1e-3, 2.5e-4), (20, 3, 1e-2, 5e-4), (50, 1, 1e-2, 2.5e-4),
+                  (50, 1, 1e-3, 1e-4))
+
+
 def full():
-    print(f"continuum snake, {FINAL_TIME} s simulated (11.01 periods)")
-    results = {}
-    for n_elem, dt in ((50, 1e-4), (50, 5e-5), (100, 5e-5)):
-        times, com, velocity, wall, steps = pyelastica_snake(n_elem, dt)
-        forward, lateral = _means(times, com, velocity)
-        results[("PyElastica", n_elem, dt)] = (forward, wall, times)
-        _row("PyElastica", f"{n_elem} elements, dt {dt:g} s", forward, lateral, wall, steps)
-    times = results[("PyElastica", 50, 1e-4)][2]
-    softloco_snake(times[:31], rtol=1e-5)                         # warm-up (compilation)
-    for segments, gauss, rtol, slip in ((50, 1, 1e-5, None), (50, 1, 1e-6, None),
-                                        (50, 3, 1e-5, None), (100, 1, 1e-5, None),
-                                        (50, 1, 1e-5, 1e-5)):
+    print(f"continuum snake, {FINAL_TIME} s simulated (11.01 periods); forward and lateral: "
+          f"PyElastica's post-processing (m/s)")
+    times = None
+    pyelastica = {}
+    for n_elem, dt in PYELASTICA_CASES:
+        run_times, com, velocity, wall, steps = pyelastica_snake(n_elem, dt)
+        times = run_times if times is None else times
+        pyelastica[(n_elem, dt)] = _row("PyElastica", f"{n_elem} elements, dt {dt:g} s",
+                                        run_times, com, velocity, wall, steps)
+    softloco_snake(times[:31])                                     # warm-up (compilation)
+    ours = {}
+    for segments, gauss, slip, dt in SOFTLOCO_CASES:
         position, velocity, wall, steps, status = softloco_snake(
-            times, segments, gauss, slip, rtol=rtol, atol=rtol * 1e-3)
-        forward, lateral = _means(times, position, velocity)
-        results[("softloco", segments, gauss, rtol, slip)] = (forward, wall, times)
-        case = (f"{segments} segm., {gauss} pt/segm., rtol {rtol:g}"
-                + (f", v_eps {slip:g}" if slip else ""))
-        _row("softloco", case + ("" if status == "completed" else f" {status}"), forward,
-             lateral, wall, steps)
-    reference = results[("PyElastica", 100, 5e-5)][0]
-    ours = results[("softloco", 50, 1, 1e-5, None)]
-    theirs = results[("PyElastica", 50, 1e-4)]
-    print(f"relative difference of the mean forward velocities (softloco 50 segm. rtol 1e-5 "
-          f"against PyElastica 100 elements, dt 5e-5): {ours[0] / reference - 1.0:+.4f}")
-    print(f"wall-time ratio PyElastica (50 elements, dt 1e-4) / softloco (50 segm., rtol 1e-5): "
-          f"{theirs[1] / ours[1]:.1f}")
+            times, segments, gauss, slip, method="rk4", dt=dt)
+        ours[(segments, gauss, slip, dt)] = _row(
+            "softloco", f"{segments} segm., {gauss} pt, v_eps {slip:g}, dt {dt:g}", times,
+            position, velocity, wall, steps, "" if status == "completed" else f"  {status}")
+    finest = pyelastica[PYELASTICA_CASES[-1]]
+    for key in ((20, 1, 1e-2, 5e-4), (50, 1, 1e-3, 1e-4)):
+        mine = ours[key]
+        print(f"softloco {key[0]} segm. (v_eps {key[2]:g}, dt {key[3]:g}) against PyElastica "
+              f"{PYELASTICA_CASES[-1][0]} elements, dt {PYELASTICA_CASES[-1][1]:g}: "
+              f"{WINDOW[0]:g}-{WINDOW[1]:g} s speed {mine[1] / finest[1] - 1.0:+.4f}, "
+              f"wall-time ratio {finest[2] / mine[2]:.1f}")
 
 
 def main():

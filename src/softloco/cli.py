@@ -163,8 +163,9 @@ def _run_snake(args):
     from softloco.viz import snake as viz
 
     duration = args.duration if args.duration is not None else args.periods * continuum_snake.PERIOD
-    run = continuum_snake.run(duration=duration, method=args.method, rtol=args.rtol,
-                              atol=args.atol, output=_result_file(args, "continuum_snake"),
+    steps = {"dt": args.dt} if args.method == "rk4" else {"rtol": args.rtol, "atol": args.atol}
+    run = continuum_snake.run(duration=duration, method=args.method, **steps,
+                              output=_result_file(args, "continuum_snake"),
                               overwrite=args.overwrite)
     written = _write_outputs(run, "continuum_snake", args,
                              _scenario_figures(viz, "continuum_snake", args))
@@ -181,7 +182,9 @@ def _add_snake_command(scenarios):
                     "docs/contact.md compares it with PyElastica).")
     snake.add_argument("--periods", type=float, default=11.01,
                        help="torque-wave periods to simulate (2 s each, default 11.01)")
-    _common_run_options(snake, "continuum-snake", 1e-5, "radau")
+    snake.add_argument("--dt", type=float, default=2.5e-4,
+                       help="step of rk4, s (default 2.5e-4; other methods adapt theirs)")
+    _common_run_options(snake, "continuum-snake", 1e-5, "rk4")
     snake.set_defaults(handler=_run_snake)
 
 

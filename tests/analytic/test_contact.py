@@ -262,3 +262,17 @@ def test_every_kind_of_body_feels_the_closed_form_normal_force():
         contact = GroundContact("rod", stiffness=k, friction=0.3)
         report = contact.report(0.0, model, *_body_motion(model, _tilted(model, beta, z0)))
         assert report["rod.normal_force"] == pytest.approx(expected, rel=1e-12), kind
+
+
+def test_model_file_contact_errors_name_the_key():
+    from softloco.io.modelfile import loads_model_file
+    from softloco.scenarios.files import scenario_file
+
+    text = scenario_file("continuum-snake").read_text()
+    bad = text.replace("friction = [0.25492905324448206,", "friction = [-0.25,")
+    with pytest.raises(ModelError, match=r"friction\[0\] = -0.25: must be a finite number >= 0"):
+        loads_model_file(bad)
+    with pytest.raises(ModelError, match=r"stiffness"):
+        loads_model_file(text.replace("stiffness = 2e5", 'stiffness = "stiff"'))
+    with pytest.raises(ModelError, match=r"normal = \[0\.0, 0\.0, 0\.0\]"):
+        loads_model_file(text.replace("normal = [0.0, 1.0, 0.0]", "normal = [0.0, 0.0, 0.0]"))

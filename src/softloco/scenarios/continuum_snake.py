@@ -15,6 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from softloco.dynamics.kinematics import center_of_mass
+from softloco.errors import ModelError, field_error
 from softloco.io.modelfile import loads_model_file
 from softloco.scenarios.files import scenario_file
 
@@ -34,8 +35,11 @@ def projected_velocity(time, com_position, com_velocity, period):
     with ``dt_per_period`` the sampling step over the period)."""
     time_per_period = np.asarray(time) / period
     com_position, com_velocity = np.asarray(com_position), np.asarray(com_velocity)
-    period_step = int(period / (time_per_period[-1] - time_per_period[-2])) + 1
-    periods = int(time_per_period.shape[0] / period_step)
+    period_step, periods = _periods(time, period)
+    if periods < 3:
+        raise field_error(ModelError, "samples", len(time_per_period),
+                          f"must cover 3 blocks of {period_step} samples (PyElastica's "
+                          f"post-processing leaves the first and last out)")
     means = np.array([np.mean(com_position[(i + 1) * period_step:(i + 2) * period_step]
                               - com_position[i * period_step:(i + 1) * period_step], axis=0)
                       for i in range(1, periods - 1)])
@@ -45,6 +49,12 @@ def projected_velocity(time, com_position, com_velocity, period):
     lateral = com_velocity - forward
     average = np.mean(forward[period_step * 2:], axis=0)
     return forward, lateral, float(average[2]), float(average[0])
+
+
+def _periods(time, period):
+    """PyElastica's ``period_step`` (samples) and the number of whole blocks of it in ``time``."""
+    step = int(period / ((time[-1] - time[-2]) / period)) + 1
+    return step, int(len(time) / step)
 
 
 def com_series(model, trajectory):
@@ -67,9 +77,12 @@ class SnakeRun:
 
 def snake_metrics(model, trajectory, period=PERIOD):
     """``(com position, com velocity, metrics)`` of a snake run: PyElastica's mean forward and
-    lateral velocities (m/s), the centre of mass's travel (m), the integrator's statistics."""
+    lateral velocities (m/s; None for a run shorter than its post-processing needs), the centre
+    of mass's travel (m), the integrator's statistics."""
     position, velocity = com_series(model, trajectory)
-    _, _, forward, lateral = projected_velocity(trajectory.time, position, velocity, period)
+    forward = lateral = None                    # a run too short for the post-processing
+    if _periods(trajectory.time, period)[1] >= 3:
+        _, _, forward, lateral = projected_velocity(trajectory.time, position, velocity, period)
     metrics = {
         "mean_forward_velocity_m_s": forward,
         "mean_lateral_velocity_m_s": lateral,
