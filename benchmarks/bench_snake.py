@@ -5,8 +5,11 @@ PyElastica's continuum snake example (PyElastica 1.0 API) with the parameters of
 E = 1e7 Pa, G = E / 1.5), gravity, its rod-plane contact with anisotropic friction
 (k = 1, nu = 1e-6, kinetic (mu, 1.5 mu, 2 mu), mu = L / (T^2 g Fr), Fr = 0.1, no static
 friction), MuscleTorques (beta spline 17.4, 48.5, 5.4, 14.7 N m, wavelength 0.97 m, period
-2 s, ramped over one period), its analytical linear damper (2e-3 1/s) and its fixed-step
-PositionVerlet, 11.01 periods, recorded at 60 frames per second. softloco runs the shipped
+2 s, ramped over one period), its analytical linear damper and its fixed-step PositionVerlet,
+11.01 periods, recorded at 60 frames per second. With the example's damper (2e-3 1/s) the rod
+lifts off the ground and PyElastica's state becomes NaN within 8 to 14 s at every step tried;
+a damper 25 times stronger (0.05 1/s, a drag of 0.2 % of the friction) keeps it down, and
+those runs are the reference. softloco runs the shipped
 ``continuum-snake.toml`` (a planar Kirchhoff beam with the penalty ground contact, Radau).
 
 Printed: for each run the mean forward and lateral velocities as PyElastica's post-processing
@@ -38,9 +41,10 @@ SPLINE, WAVELENGTH = np.array([17.4, 48.5, 5.4, 14.7]), 0.97
 FINAL_TIME = 11.01 * PERIOD
 
 
-def pyelastica_snake(n_elem=50, dt=1e-4, final_time=FINAL_TIME):
+def pyelastica_snake(n_elem=50, dt=1e-4, final_time=FINAL_TIME, damping=2e-3):
     """PyElastica's example: ``(times, com positions, com velocities, wall time (s), steps)``,
-    recorded every ``int(1 / (60 dt))`` steps as its callback does."""
+    recorded every ``int(1 / (60 dt))`` steps as its callback does; ``damping`` (1/s) of its
+    analytical linear damper (the example's 2e-3)."""
     import elastica as ea
 
     class Simulator(ea.BaseSystemCollection, ea.Constraints, ea.Forcing, ea.Damping,
@@ -75,7 +79,7 @@ def pyelastica_snake(n_elem=50, dt=1e-4, final_time=FINAL_TIME):
     sim.detect_contact_between(rod, plane).using(
         ea.RodPlaneContactWithAnisotropicFriction, k=1.0, nu=1e-6, slip_velocity_tol=1e-8,
         static_mu_array=np.zeros(3), kinetic_mu_array=np.array([mu, 1.5 * mu, 2.0 * mu]))
-    sim.dampen(rod).using(ea.AnalyticalLinearDamper, damping_constant=2e-3, time_step=dt)
+    sim.dampen(rod).using(ea.AnalyticalLinearDamper, damping_constant=damping, time_step=dt)
     record = {"time": [], "com": [], "velocity": []}
     sim.collect_diagnostics(rod).using(Recorder, step_skip=int(1.0 / (60.0 * dt)),
                                        record=record)
@@ -155,8 +159,10 @@ def quick():
           f"{status}")
 
 
-#: PyElastica's runs: (elements, time step s)
-PYELASTICA_CASES = ((50, 1e-4), (50, 5e-5), (50, 2.5e-5))
+#: PyElastica's runs: (elements, time step s, damper 1/s): the example's damper (2e-3 1/s),
+#: whose runs diverge, and 25 times it (0.05 1/s), which keeps them on the ground
+PYELASTICA_CASES = ((50, 1e-4, 2e-3), (50, 5e-5, 2e-3), (50, 1e-4, 0.05), (50, 5e-5, 0.05),
+                    (50, 2.5e-5, 0.05), (100, 2.5e-5, 0.05))
 #: softloco's runs: (segments, contact points per segment, v_eps m/s, RK4 step s)
 SOFTLOCO_CASES = ((10, 1, 1e-2, 5e-4), (20, 1, 1e-2, 5e-4), (20, 1, 3e-3, 5e-4),
                   (20, 1, 1e-3, 2.5e-4), (20, 3, 1e-2, 5e-4), (50, 1, 1e-2, 2.5e-4),
@@ -168,11 +174,12 @@ def full():
           f"PyElastica's post-processing (m/s)")
     times = None
     pyelastica = {}
-    for n_elem, dt in PYELASTICA_CASES:
-        run_times, com, velocity, wall, steps = pyelastica_snake(n_elem, dt)
+    for n_elem, dt, damping in PYELASTICA_CASES:
+        run_times, com, velocity, wall, steps = pyelastica_snake(n_elem, dt, damping=damping)
         times = run_times if times is None else times
-        pyelastica[(n_elem, dt)] = _row("PyElastica", f"{n_elem} elements, dt {dt:g} s",
-                                        run_times, com, velocity, wall, steps)
+        pyelastica[(n_elem, dt, damping)] = _row(
+            "PyElastica", f"{n_elem} elem., dt {dt:g} s, damper {damping:g}", run_times, com,
+            velocity, wall, steps)
     softloco_snake(times[:31])                                     # warm-up (compilation)
     ours = {}
     for segments, gauss, slip, dt in SOFTLOCO_CASES:
@@ -181,13 +188,13 @@ def full():
         ours[(segments, gauss, slip, dt)] = _row(
             "softloco", f"{segments} segm., {gauss} pt, v_eps {slip:g}, dt {dt:g}", times,
             position, velocity, wall, steps, "" if status == "completed" else f"  {status}")
-    finest = pyelastica[PYELASTICA_CASES[-1]]
-    for key in ((20, 1, 1e-2, 5e-4), (50, 1, 1e-3, 1e-4)):
-        mine = ours[key]
-        print(f"softloco {key[0]} segm. (v_eps {key[2]:g}, dt {key[3]:g}) against PyElastica "
-              f"{PYELASTICA_CASES[-1][0]} elements, dt {PYELASTICA_CASES[-1][1]:g}: "
-              f"{WINDOW[0]:g}-{WINDOW[1]:g} s speed {mine[1] / finest[1] - 1.0:+.4f}, "
-              f"wall-time ratio {finest[2] / mine[2]:.1f}")
+    for reference in PYELASTICA_CASES[2:]:
+        theirs = pyelastica[reference]
+        for key in ((20, 1, 1e-2, 5e-4), (50, 1, 1e-2, 2.5e-4)):
+            mine = ours[key]
+            print(f"softloco {key[0]} segm. against PyElastica {reference[0]} elem., dt "
+                  f"{reference[1]:g}, damper {reference[2]:g}: mean forward velocity "
+                  f"{mine[0] / theirs[0] - 1.0:+.4f}, wall-time ratio {theirs[2] / mine[2]:.1f}")
 
 
 def main():
