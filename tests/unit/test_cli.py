@@ -25,6 +25,8 @@ LINE = re.compile(r"softloco: error: (--[a-z-]+) = (.+): (.+)")
     (["run", "dead-fish-kvs", "--core-radius", "nan"], "--core-radius"),
     (["run", "dead-fish-kvs", "--phase", "inf"], "--phase"),
     (["run", "dead-fish-kvs", "--atol", "0"], "--atol"),
+    (["run", "continuum-snake", "--periods", "nan"], "--periods"),
+    (["run", "continuum-snake", "--dt", "0"], "--dt"),
 ])
 def test_bad_numbers_exit_2_with_one_line(capsys, argv, option):
     assert main(argv) == 2
