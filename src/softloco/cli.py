@@ -211,6 +211,22 @@ def _run_eel(args):
     return 0 if run.trajectory.status == "completed" else 1
 
 
+def _run_snake(args):
+    from softloco.scenarios import continuum_snake
+    from softloco.viz import snake as viz
+
+    duration = args.duration if args.duration is not None else args.periods * continuum_snake.PERIOD
+    steps = {"dt": args.dt} if args.method == "rk4" else {"rtol": args.rtol, "atol": args.atol}
+    run = continuum_snake.run(duration=duration, method=args.method, **steps,
+                              output=_result_file(args, "continuum_snake"),
+                              overwrite=args.overwrite)
+    written = _write_outputs(run, "continuum_snake", args,
+                             _scenario_figures(viz, "continuum_snake", args))
+    _report(f"continuum-snake: {run.trajectory.time[-1]:.3f} s simulated in "
+            f"{run.trajectory.statistics.wall_time:.2f} s", run, written)
+    return 0 if run.trajectory.status == "completed" else 1
+
+
 def _add_eel_command(scenarios):
     eel = scenarios.add_parser(
         "eel-swimming", help="an eel-like robot swimming from rest by an imposed curvature wave",
@@ -237,6 +253,20 @@ def _add_eel_command(scenarios):
                      help="the couple of eq. 48 (see docs/physics.md)")
     _common_run_options(eel, "eel-swimming", 1e-6, "radau")
     eel.set_defaults(handler=_run_eel)
+
+
+def _add_snake_command(scenarios):
+    snake = scenarios.add_parser(
+        "continuum-snake", help="PyElastica's continuum snake on an anisotropic frictional plane",
+        description="A 1 m soft rod on the ground driven by a travelling wave of muscle torque, "
+                    "with anisotropic Coulomb friction (the shipped continuum-snake.toml; "
+                    "docs/contact.md compares it with PyElastica).")
+    snake.add_argument("--periods", type=float, default=11.01,
+                       help="torque-wave periods to simulate (2 s each, default 11.01)")
+    snake.add_argument("--dt", type=float, default=2.5e-4,
+                       help="step of rk4, s (default 2.5e-4; other methods adapt theirs)")
+    _common_run_options(snake, "continuum-snake", 1e-5, "rk4")
+    snake.set_defaults(handler=_run_snake)
 
 
 def _model_file(args):
@@ -435,6 +465,7 @@ def _add_run_commands(commands):
     _common_run_options(fish, "dead-fish-kvs", 1e-5, "radau")
     fish.set_defaults(handler=_run_fish)
     _add_eel_command(scenarios)
+    _add_snake_command(scenarios)
 
 
 #: numeric option -> (lowest, highest): the accepted range (lowest excluded for real options,
