@@ -6,7 +6,8 @@ the locomotion acceleration, the accelerations of torque-driven joints and the t
 motion-driven joints.
 """
 
-from softloco import _numba_cache  # noqa: F401  (first: clears a stale Numba cache)
+# first: clears a stale Numba cache; then the one line said while kernels compile (terminal)
+from softloco import _compile_notice, _numba_cache  # noqa: F401
 from softloco.dynamics import (
     DynamicsResult,
     Invariants,
@@ -44,6 +45,8 @@ from softloco.model import (
 from softloco.state import State
 
 __version__ = "0.1.0"
+
+_compile_notice.install_default()
 
 __all__ = [
     "DynamicsResult", "ExponentialJoint", "FixedJoint", "Invariants", "Joint", "Kinematics",

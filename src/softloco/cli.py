@@ -376,17 +376,13 @@ class _Parser(argparse.ArgumentParser):
 
 
 def announce_first_compilation():
-    """Print one line when this run will compile the kernels (their on-disk Numba cache does
-    not exist yet: the first run after installing or upgrading), so that the wait is explained."""
-    from softloco.integrate.driver import advance
+    """Say on stderr, in one line, when this command compiles kernels (their on-disk Numba
+    cache does not exist yet: the first run after installing or upgrading), with the progress
+    on a terminal (:mod:`softloco._compile_notice`); returns the listener, to be uninstalled
+    when the command ends."""
+    from softloco import _compile_notice
 
-    try:
-        index = advance._cache._cache_file._index_path      # Numba's cache of the step loop
-    except AttributeError:                                   # another Numba layout: say nothing
-        return
-    if not os.path.exists(index):
-        print("softloco: compiling the kernels (first run only; a few minutes on a small "
-              "machine)", flush=True)
+    return _compile_notice.replace_default()
 
 
 def main(argv=None):
@@ -416,12 +412,16 @@ def main(argv=None):
     argv = sys.argv[1:] if argv is None else list(argv)
     runs_file = argv[:1] == ["run"] and len(argv) > 1 and argv[1].endswith(".toml")
     args = _file_run_parser().parse_args(argv[1:]) if runs_file else parser.parse_args(argv)
+    from softloco import _compile_notice
     from softloco.errors import SoftlocoError
 
     try:
         _check_arguments(args)
-        announce_first_compilation()
-        return args.handler(args)
+        notice = announce_first_compilation()
+        try:
+            return args.handler(args)
+        finally:
+            _compile_notice.uninstall(notice)
     except SoftlocoError as error:
         # bad input or a diverged run: say what, without a traceback; a diverged run's samples
         # are in its result file

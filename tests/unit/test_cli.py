@@ -68,17 +68,17 @@ def test_version(capsys):
     assert capsys.readouterr().out.strip() == f"softloco {softloco.__version__}"
 
 
-def test_first_compilation_is_announced_in_one_line(capsys, monkeypatch):
-    """The line appears when the integrator loop's Numba cache index is not on disk, and not
-    when it is."""
-    import softloco.cli as cli
-    from softloco.integrate.driver import advance
+def test_first_compilation_is_announced_in_one_line(monkeypatch):
+    """The command installs the compile notice on stderr (its behaviour:
+    tests/unit/test_compile_notice.py) and removes it when done."""
+    import io
 
-    index = advance._cache._cache_file._index_path
-    monkeypatch.setattr(cli.os.path, "exists", lambda path: path != index)
-    cli.announce_first_compilation()
-    printed = capsys.readouterr().out.splitlines()
-    assert len(printed) == 1 and "compiling the kernels (first run only" in printed[0]
-    monkeypatch.setattr(cli.os.path, "exists", lambda path: True)
-    cli.announce_first_compilation()
-    assert capsys.readouterr().out == ""
+    import softloco.cli as cli
+    from softloco import _compile_notice
+
+    stream = io.StringIO()
+    monkeypatch.setattr(cli.sys, "stderr", stream)
+    notice = cli.announce_first_compilation()
+    assert notice.installed and notice.stream is stream and not notice.live
+    _compile_notice.uninstall(notice)
+    assert not notice.installed and stream.getvalue() == ""

@@ -4,11 +4,16 @@
    for ``file.md#anchor`` (or ``#anchor`` on the same page), the target page has a heading whose
    GitHub slug is ``anchor``. Every backticked repository path (``src/...``, ``tests/...``,
    ``benchmarks/...``, ``examples/...``, ``docs/...``) exists, and every ``path::name`` test
-   reference names a function defined in that file. ``docs/<page>.md#anchor`` citations in the
+   reference names a function defined in that file. Every backticked dotted name of the package
+   (``softloco.bodies.beam_shape``, ``softloco.ModelBuilder.from_urdf``, or relative to it with a
+   module, ``dynamics.modal.section_motion``) exists. ``docs/<page>.md#anchor`` citations in the
    code (src, tests, benchmarks, examples) resolve too.
-2. No file of the project cites the physics notes that live outside it (the private reference and
+2. The validation catalogue (docs/validation.md): every row of its tables names the test that
+   checks it, as ``tests/...py::test_name`` or a test file.
+3. No file of the project cites the physics notes that live outside it (the private reference and
    architecture notes, or the folder next to the repository): the physics is in docs/physics.md.
-3. The Python code blocks of docs/tutorial.md run, in order, in one namespace, in a temporary
+4. The code of docs/tutorial.md runs: its TOML blocks whose first line is ``# file: NAME`` are
+   written to NAME, then its Python blocks run, in order, in one namespace, in a temporary
    directory (they write result files). The first run compiles the Numba kernels the tutorial
    uses (one to three minutes on a loaded 2-core machine); with the kernels cached the blocks run
    in a few seconds.
@@ -18,6 +23,7 @@ the tests can fail.
 """
 
 import ast
+import importlib
 import os
 import re
 from pathlib import Path
@@ -35,6 +41,8 @@ REPO_PATH = re.compile(
     r"(?<![\w/.-])((?:src|tests|benchmarks|examples|docs)/[\w./-]*[\w/])(?:::([A-Za-z_]\w*))?")
 DOC_CITATION = re.compile(r"(?<![\w/.-])docs/([\w-]+\.md)(?:#([\w-]+))?")
 HEADING = re.compile(r"^#{1,6}\s+(.+?)\s*#*\s*$", re.M)
+PACKAGE = ROOT / "src" / "softloco"
+DOTTED = re.compile(r"(?<![\w.])([A-Za-z_]\w*(?:\.[A-Za-z_]\w*)+)")
 
 
 def strip_fences(text):
@@ -87,6 +95,47 @@ def check_repo_path(relative, name, where, root=ROOT):
     return []
 
 
+def dotted_name(text, package=PACKAGE):
+    """The package's dotted name ``text`` cites, as ``softloco.a.b``, or None when ``text`` is
+    not one: it starts with ``softloco.``, or with a subpackage and a module of the package
+    (``dynamics.modal.section_motion``; ``model.nq``, an attribute of a variable, is not)."""
+    parts = text.split(".")
+    if parts[0] == "softloco":
+        return text
+    if len(parts) >= 3 and (package / parts[0] / f"{parts[1]}.py").is_file():
+        return f"softloco.{text}"
+    return None
+
+
+def name_errors(name, where):
+    """Errors if the dotted ``name`` (``softloco.module.attribute...``) does not resolve: its
+    longest importable module prefix, then attributes."""
+    parts = name.split(".")
+    for cut in range(len(parts), 0, -1):
+        try:
+            value = importlib.import_module(".".join(parts[:cut]))
+        except ImportError:
+            continue
+        for attribute in parts[cut:]:
+            if not hasattr(value, attribute):
+                return [f"{where}: {name} does not exist ({attribute!r} is not in "
+                        f"{getattr(value, '__name__', value)!r})"]
+            value = getattr(value, attribute)
+        return []
+    return [f"{where}: {name} does not exist (no such module)"]
+
+
+def cited_names(text, package=PACKAGE):
+    """The package's dotted names cited in the backticked spans of a markdown text."""
+    names = []
+    for span in BACKTICK.findall(text):
+        for match in DOTTED.findall(span):
+            name = dotted_name(match, package)
+            if name is not None and name not in names:
+                names.append(name)
+    return names
+
+
 def page_errors(page, root=ROOT):
     """Broken links, anchors, cited paths and test references of one markdown page."""
     text = strip_fences(page.read_text(encoding="utf-8"))
@@ -104,6 +153,24 @@ def page_errors(page, root=ROOT):
     for span in BACKTICK.findall(text):
         for relative, name in REPO_PATH.findall(span):
             errors += check_repo_path(relative, name or None, where, root)
+    for name in cited_names(text):
+        errors += name_errors(name, where)
+    return errors
+
+
+TEST_REFERENCE = re.compile(r"`tests/[\w/]+\.py(?:::\w+)?`")
+
+
+def catalogue_errors(page, root=ROOT):
+    """Rows of the tables of the validation catalogue that name no test."""
+    errors = []
+    for number, line in enumerate(page.read_text(encoding="utf-8").splitlines(), 1):
+        row = line.strip()
+        if not row.startswith("|") or re.fullmatch(r"[|\s:-]+", row) or row.startswith("| checked"):
+            continue
+        if not TEST_REFERENCE.search(row.rsplit("|", 2)[-2]):
+            errors.append(f"{page.relative_to(root)}:{number}: the row names no test in its "
+                          f"last column")
     return errors
 
 
@@ -145,6 +212,14 @@ def forbidden_mentions(files, root=ROOT):
 def python_blocks(text):
     """The code of the ```python fenced blocks of a markdown text, in order."""
     return re.findall(r"^```python[ \t]*\n(.*?)^```[ \t]*$", text, re.M | re.S)
+
+
+def file_blocks(text):
+    """(name, content) of the ```toml fenced blocks whose first line is ``# file: NAME`` (the
+    content is the whole block, that line included, as a reader would save it)."""
+    blocks = re.findall(r"^```toml[ \t]*\n(# file: ([\w.-]+)[ \t]*\n.*?)^```[ \t]*$", text,
+                        re.M | re.S)
+    return [(name, content) for content, name in blocks]
 
 
 # ---------------------------------------------------------------------------------------------
@@ -196,6 +271,26 @@ def test_checkers_report_broken_links_anchors_paths_and_tests(tmp_path):
     assert len(source_citation_errors(source, root=tmp_path)) == 1
 
 
+def test_validation_catalogue_names_a_test_in_every_row():
+    errors = catalogue_errors(ROOT / "docs" / "validation.md")
+    assert not errors, "\n".join(errors)
+
+
+def test_checkers_report_missing_names_and_rows_without_a_test(tmp_path):
+    cited = cited_names("`softloco.bodies.beam_shape(model, state, name)`, `model.nq`, "
+                        "`dynamics.modal.section_motion`, `softloco.nowhere.f`, "
+                        "`softloco.ModelBuilder.from_url`, `src/softloco/loads/drag.py`")
+    assert cited == ["softloco.bodies.beam_shape", "softloco.dynamics.modal.section_motion",
+                     "softloco.nowhere.f", "softloco.ModelBuilder.from_url"]
+    assert [bool(name_errors(name, "page")) for name in cited] == [False, False, True, True]
+    page = tmp_path / "validation.md"
+    page.write_text("| checked | reference | test |\n|---|---|---|\n"
+                    "| a | b | `tests/unit/test_docs.py::test_slugs_follow_github` |\n"
+                    "| c | `tests/x.py` cited elsewhere | none |\n")
+    errors = catalogue_errors(page, root=tmp_path)
+    assert errors == ["validation.md:4: the row names no test in its last column"]
+
+
 def test_checkers_report_forbidden_mentions(tmp_path):
     bad = tmp_path / "notes.md"
     bad.write_text("fine\nsee " + FORBIDDEN[0] + " section 5\n")
@@ -212,6 +307,11 @@ def test_tutorial_code_runs(tmp_path, monkeypatch):
     blocks = python_blocks(TUTORIAL.read_text(encoding="utf-8"))
     assert len(blocks) >= 4, "the tutorial lost its code blocks"
     monkeypatch.chdir(tmp_path)
+    text = TUTORIAL.read_text(encoding="utf-8")
+    files = file_blocks(text)
+    assert files, "the tutorial lost its model file"
+    for name, content in files:
+        (tmp_path / name).write_text(content, encoding="utf-8")
     namespace = {"__name__": "__tutorial__"}
     for number, code in enumerate(blocks, 1):
         exec(compile(code, f"{TUTORIAL.name}, block {number}", "exec"), namespace)  # noqa: S102

@@ -137,8 +137,10 @@ def _modal_invariants(modal_index, modal_point_scalars, modal_point_inertia, mod
         eta = body_twists[j]
         scalars = modal_point_scalars[first:first + count]
         shapes = modal_point_shapes[first:first + count]
+        # the forces F, Q are not used: the model's (read-only) stiffness stands for both modal
+        # matrices, so that modal_terms compiles once for the kernels and for this function
         M, Mc, m, _, _ = modal_terms(scalars, modal_point_inertia[first:first + count], shapes,
-                                     ne, np.zeros((ne, ne)), np.zeros((ne, ne)), r, dr, eta, zero)
+                                     ne, modal_stiffness[j], modal_stiffness[j], r, dr, eta, zero)
         h = M @ eta + Mc.T @ dr
         kinetic += 0.5 * (eta @ h + dr @ (Mc @ eta + m @ dr))
         world = np.empty(6)

@@ -1,6 +1,7 @@
 """The compiled integration loop: step-size control, samples, change of chart, divergence.
 
-:func:`advance` is the one compiled entry point. It takes at most ``max_steps`` steps and
+:func:`advance` runs the one compiled entry point of the run's method family
+(:func:`advance_explicit` or :func:`advance_radau`). It takes at most ``max_steps`` steps and
 returns; the Python driver calls it in chunks (progress bar, Ctrl-C, checkpoints between
 chunks). The steps depend only on the :class:`~softloco.integrate.carry.Carry`, never on where
 a chunk ends, so a run split in chunks or resumed from a checkpoint takes exactly the steps of
@@ -162,8 +163,8 @@ def _first_nonfinite(x):
     return -1
 
 
-@numba.njit(cache=True)
-def _diverge(carry, status, detail, value):
+@numba.njit(cache=True, inline="always")     # inlined: its literal status codes would each
+def _diverge(carry, status, detail, value):   # compile a specialization
     carry.counters[C_STATUS] = status
     carry.counters[C_DETAIL] = detail
     carry.scalars[S_VALUE] = value
@@ -197,9 +198,9 @@ def _initial_step(system, settings, t, anchor, y, f, counters):
 
 
 @numba.njit(cache=True, inline="always")
-def _start(system, settings, carry, samples, records):
+def _start(system, settings, carry, samples, records, implicit):
     """Impose the laws on the initial state, evaluate f, set the energy limit and the first
-    step, compute Radau's first Jacobian, write the samples at the start time."""
+    step, compute Radau's first Jacobian (``implicit``), write the samples at the start time."""
     t, nq, zs = carry.scalars[S_TIME], system.nq, controller_start(system)
     y = carry.y
     q, dq, _, _ = joint_inputs(system, t, y[Q_START:Q_START + nq], y[Q_START + nq:zs], y[zs:],
@@ -221,7 +222,7 @@ def _start(system, settings, carry, samples, records):
     else:
         carry.scalars[S_STEP] = _initial_step(system, settings, t, carry.anchor, y,
                                               carry.f, carry.counters)
-    if settings.method == METHOD_RADAU:
+    if implicit:
         radau.jacobian(system, t, carry.anchor, y, carry.f, settings.rtol,
                        settings.atol, carry.jac, carry.counters)
     i = carry.counters[C_SAMPLE]
@@ -384,16 +385,17 @@ def _check_state(system, settings, carry):
 
 @numba.njit(cache=True, inline="always")
 def _write_samples(system, settings, tab, carry, t, h, t_new, K, Z, y_new, dense,
-                   value, samples, records):
-    """Write the samples in (t, t_new] from the step's dense output (Radau: also keep its
-    collocation polynomial for the next step's Newton guess)."""
-    implicit = settings.method == METHOD_RADAU
+                   value, samples, records, implicit):
+    """Write the samples in (t, t_new] from the step's dense output (Radau, ``implicit``: also
+    keep its collocation polynomial for the next step's Newton guess)."""
     if implicit:
         radau.dense_coefficients(Z, carry.sol)
     i = carry.counters[C_SAMPLE]
     if i >= samples.times.shape[0] or samples.times[i] > t_new:
         return
-    if not implicit:
+    if implicit:         # (a positive test on the literal: Numba prunes the dead branch)
+        pass
+    else:
         carry.counters[C_NFEV] += explicit.prepare_dense(
             system, settings.method, tab, t, carry.anchor, carry.y, y_new, h, K, dense)
     while i < samples.times.shape[0] and samples.times[i] <= t_new:
@@ -409,10 +411,15 @@ def _write_samples(system, settings, tab, carry, t, h, t_new, K, Z, y_new, dense
         carry.counters[C_SAMPLE] = i
 
 
-@numba.njit(cache=True)
 def advance(system, settings, tab, carry, work, samples, records, max_steps):
     """Take up to ``max_steps`` steps towards ``settings.t_end``, writing (and recording) the
     samples passed. Starts the run first if ``carry`` is fresh.
+
+    Calls the compiled loop of the run's method family, :func:`advance_radau` or
+    :func:`advance_explicit`: each compiles the steps of its own family only (a literal flag
+    of the inlined loop :func:`_advance` prunes the other's branches), so an explicit run does
+    not compile the Radau iteration, its Jacobian and its complex LU, nor a Radau run the
+    explicit stages.
 
     ``carry.counters[C_STATUS]`` tells why it returned: still running (max_steps reached),
     finished, or a ``STATUS_*`` divergence code with ``C_DETAIL``/``S_VALUE`` naming it.
@@ -422,15 +429,34 @@ def advance(system, settings, tab, carry, work, samples, records, max_steps):
     known. The rest of the carry is then half-updated: the caller restores the copy it took
     before the call (:func:`softloco.integrate.runner._integrate`).
     """
+    loop = advance_radau if settings.method == METHOD_RADAU else advance_explicit
+    loop(system, settings, tab, carry, work, samples, records, max_steps)
+
+
+@numba.njit(cache=True)
+def advance_explicit(system, settings, tab, carry, work, samples, records, max_steps):
+    """:func:`advance` of RK4, DOPRI5 and DOP853 runs."""
+    _advance(system, settings, tab, carry, work, samples, records, max_steps, False)
+
+
+@numba.njit(cache=True)
+def advance_radau(system, settings, tab, carry, work, samples, records, max_steps):
+    """:func:`advance` of Radau IIA runs."""
+    _advance(system, settings, tab, carry, work, samples, records, max_steps, True)
+
+
+@numba.njit(cache=True, inline="always")
+def _advance(system, settings, tab, carry, work, samples, records, max_steps, implicit):
+    """The step loop of :func:`advance`; ``implicit`` (a literal: True for Radau) selects the
+    method family at compile time."""
     if carry.counters[C_STARTED] == 0:
-        _start(system, settings, carry, samples, records)
+        _start(system, settings, carry, samples, records, implicit)
     n = carry.y.shape[0]
     K = np.empty((tab.b.shape[0] + 4, n))
     dense = np.empty((7, n))
     Z = np.empty((3, n))
     y_new = np.empty(n)
     value = np.empty(n)
-    implicit = settings.method == METHOD_RADAU
     for _ in range(max_steps):
         t = carry.scalars[S_TIME]
         if t >= settings.t_end or carry.counters[C_STATUS] != STATUS_RUNNING:
@@ -449,7 +475,7 @@ def advance(system, settings, tab, carry, work, samples, records, max_steps):
         # the last step ends exactly at t_end (fixed steps: up to the round-off of t + k dt)
         t_new = settings.t_end if settings.t_end - (t + h) <= 1e-7 * h else t + h
         _write_samples(system, settings, tab, carry, t, h, t_new, K, Z, y_new, dense,
-                       value, samples, records)
+                       value, samples, records, implicit)
         # the new point becomes the origin of the next chart
         new_anchor = chart_pose(carry.anchor, y_new[0:6])
         _orthonormalize(new_anchor)

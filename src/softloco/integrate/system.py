@@ -30,9 +30,11 @@ evaluation calls Python once through ``numba.objmode`` (about 2 us plus the load
 
 Compilation. Every compiled function that calls the dynamics kernels, directly or through
 other compiled functions, links them and re-optimises them (6-12 s each on this machine). So
-only :func:`derivative`, :func:`energies` and the driver's ``_sample`` call the kernels; the
-integrators' functions that call :func:`derivative` are ``inline="always"`` and compile inside
-the single entry point :func:`softloco.integrate.driver.advance`.
+only :func:`derivative` and the driver's ``_sample`` call the kernels (:func:`energies`, a
+thin wrapper of the invariants kernel, is inlined where it is called); the integrators'
+functions that call :func:`derivative` are ``inline="always"`` and compile inside the step
+loop's entry point, one per method family (:func:`softloco.integrate.driver.advance_explicit`,
+:func:`softloco.integrate.driver.advance_radau`), which compiles that family's steps only.
 """
 
 import threading
@@ -300,7 +302,7 @@ def derivative(system, t, anchor, y, out):
     out[Q_START + nq:zs] = ddq
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def energies(system, base_pose, base_twist, q, dq):
     """Spatial momentum (6,) world frame, kinetic, gravitational and elastic energy (J) of
     :func:`~softloco.dynamics.kinematics.system_invariants` (modal bodies included)."""

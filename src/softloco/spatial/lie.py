@@ -218,13 +218,14 @@ def _coef_tangent_inv(y):
 # ---------------------------------------------------------------------------------------------
 # Small dense helpers
 # ---------------------------------------------------------------------------------------------
-@numba.njit(cache=True)
+# inlined: called with literal sizes and messages, each call would compile a specialization
+@numba.njit(cache=True, inline="always")
 def _check_vec(x, n, msg):
     if x.ndim != 1 or x.shape[0] != n:
         raise ValueError(msg)
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def _check_mat(x, n, msg):
     if x.shape[0] != n or x.shape[1] != n:
         raise ValueError(msg)
