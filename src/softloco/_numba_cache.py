@@ -13,6 +13,7 @@ import hashlib
 import warnings
 from pathlib import Path
 
+import numba
 from numba.core.errors import NumbaPerformanceWarning
 
 # Numba advises, at compile time, that '@' is faster on contiguous arrays; softloco's kernels
@@ -34,6 +35,14 @@ def sources_digest():
             digest.update(str(path.relative_to(_ROOT)).encode())
             digest.update(content)
     return digest.hexdigest()
+
+
+@numba.njit(cache=True)
+def opaque(value):
+    """``value``, typed as its plain type (a compiled function given the literal ``True``, a
+    constant, compiles a specialisation for that value; given ``opaque(True)``, the one it has
+    for every boolean). Costs a call: for flags passed to large kernels, not in inner loops."""
+    return value
 
 
 def refresh():

@@ -45,6 +45,7 @@ import numpy as np
 from numba.core import types
 from numba.extending import overload
 
+from softloco._numba_cache import opaque
 from softloco.dynamics.kernels import dynamics_passes, kinematics_pass
 from softloco.dynamics.kinematics import system_invariants
 from softloco.errors import StateError, field_error
@@ -273,8 +274,10 @@ def evaluate(system, t, base_pose, base_twist, q, dq, z, z_rate, full_outputs):
     wrench, added, modal = _loads(system, t, base_pose, base_twist, q_eff, dq_eff, tau)
     wrench = _with_base_control(system.laws.base, base_pose, base_twist, z, z_rate, wrench, tau,
                                 system.modal_index.shape[0])
+    # full_outputs is a literal of the callers: opaque() makes it a plain bool, so that the
+    # passes compile once for the step loop's derivative, its samples and the public calls
     dynamics_passes(system.model, ws, q_eff, dq_eff, system.imposed, ddq_imposed, tau,
-                    system.fixed_base, np.zeros(6), wrench, added, modal, full_outputs)
+                    system.fixed_base, np.zeros(6), wrench, added, modal, opaque(full_outputs))
     return (q_eff, dq_eff, ws.base_acceleration, ws.ddq, ws.tau, ws.body_wrench,
             ws.body_acceleration, ws.body_pose)
 

@@ -25,6 +25,7 @@ from typing import NamedTuple
 import numba
 import numpy as np
 
+from softloco._numba_cache import opaque
 from softloco.dynamics.points import (
     new_point_motion,
     point_kinematics,
@@ -283,8 +284,8 @@ def loads_onto_bodies(loads, points, modal_index, gravity, t, motion, scratch, w
     """The loads' densities at points moving as ``motion``, projected onto the bodies and
     modes (outputs as :func:`evaluate_point_loads`), the static added inertia included."""
     point_load_densities(loads, motion, t, gravity, scratch)
-    project_point_loads(points, modal_index, motion, scratch.density, scratch.added, True,
-                        wrench, added_body, force, added_modal)
+    project_point_loads(points, modal_index, motion, scratch.density, scratch.added,
+                        opaque(True), wrench, added_body, force, added_modal)  # (as from Python)
     added_body += loads.static_added
 
 
