@@ -76,8 +76,8 @@ def fresh_copy(folder):
 
 
 def timed_run(source, cache, arguments, workdir, profile=False):
-    """(wall s, CPU s, stderr) of the command line run in a subprocess on ``source``'s
-    package, with the Numba cache in ``cache``."""
+    """(wall s, CPU s, stdout, stderr) of the command line run in a subprocess on
+    ``source``'s package, with the Numba cache in ``cache``."""
     environment = {**os.environ, "PYTHONPATH": str(source / "src"), "NUMBA_CACHE_DIR": str(cache)}
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     start = time.perf_counter()
@@ -88,7 +88,7 @@ def timed_run(source, cache, arguments, workdir, profile=False):
     cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
     if done.returncode != 0:
         sys.exit(f"the command failed ({done.returncode}):\n{done.stderr}")
-    return wall, cpu, done.stderr
+    return wall, cpu, done.stdout, done.stderr
 
 
 def main():
@@ -104,13 +104,15 @@ def main():
         cache = folder / "numba-cache"
         print(f"softloco {' '.join(arguments)}: fresh clone of {ROOT.name}, empty Numba cache; "
               f"load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores")
-        cold_wall, cold_cpu, err = timed_run(source, cache, arguments, folder, args.profile)
-        warm_wall, warm_cpu, _ = timed_run(source, cache, arguments, folder)
+        cold_wall, cold_cpu, _, err = timed_run(source, cache, arguments, folder, args.profile)
+        warm_wall, warm_cpu, report, _ = timed_run(source, cache, arguments, folder)
     print(f"  cold: {cold_wall:6.1f} s wall, {cold_cpu:6.1f} s CPU")
     print(f"  warm: {warm_wall:6.1f} s wall, {warm_cpu:6.1f} s CPU")
     print(f"  compilation (cold - warm): {cold_cpu - warm_cpu:6.1f} s CPU")
     if not args.quick:
         print(f"  cold CPU time / target {TARGET_SECONDS:.0f} s: {cold_cpu / TARGET_SECONDS:.2f}")
+    print("the warm run's report:\n" + "\n".join(line for line in report.splitlines()
+                                                  if not line.startswith("  /")))
     if args.profile:
         print("\n".join(line for line in err.splitlines() if not line.startswith("softloco:")))
 

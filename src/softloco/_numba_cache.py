@@ -38,11 +38,12 @@ def sources_digest():
 
 
 @numba.njit(cache=True)
-def opaque(value):
-    """``value``, typed as its plain type (a compiled function given the literal ``True``, a
-    constant, compiles a specialisation for that value; given ``opaque(True)``, the one it has
-    for every boolean). Costs a call: for flags passed to large kernels, not in inner loops."""
-    return value
+def opaque(flag):
+    """``flag`` as a plain ``bool``. A compiled function given the literal ``True`` (a
+    constant) compiles a specialisation for that value; given ``opaque(True)``, it uses the one
+    it has for every boolean. Costs a call: for flags passed to large kernels, not in inner
+    loops."""
+    return bool(flag)
 
 
 def refresh():
