@@ -32,9 +32,11 @@ evaluation calls Python once through ``numba.objmode`` (about 2 us plus the load
 
 Compilation. Every compiled function that calls the dynamics kernels, directly or through
 other compiled functions, links them and re-optimises them (6-12 s each on this machine). So
-only :func:`derivative`, :func:`energies` and the driver's ``_sample`` call the kernels; the
-integrators' functions that call :func:`derivative` are ``inline="always"`` and compile inside
-the single entry point :func:`softloco.integrate.driver.advance`.
+only :func:`derivative` and the driver's ``_sample`` call the kernels (:func:`energies`, a
+thin wrapper of the invariants kernel, is inlined where it is called); the integrators'
+functions that call :func:`derivative` are ``inline="always"`` and compile inside the step
+loop's entry point, one per method family (:func:`softloco.integrate.driver.advance_explicit`,
+:func:`softloco.integrate.driver.advance_radau`), which compiles that family's steps only.
 """
 
 import threading
@@ -45,6 +47,7 @@ import numpy as np
 from numba.core import types
 from numba.extending import overload
 
+from softloco._numba_cache import opaque
 from softloco.dynamics.kernels import dynamics_passes, kinematics_pass
 from softloco.dynamics.kinematics import system_invariants
 from softloco.errors import StateError, field_error
@@ -295,8 +298,10 @@ def evaluate(system, t, base_pose, base_twist, q, dq, z, z_rate, full_outputs):
     wrench, added, modal = _loads(system, t, base_pose, base_twist, q_eff, dq_eff, tau)
     wrench = _with_base_control(system.laws.base, base_pose, base_twist, z, z_rate, wrench, tau,
                                 system.modal_index.shape[0])
+    # full_outputs is a literal of the callers: opaque() makes it a plain bool, so that the
+    # passes compile once for the step loop's derivative, its samples and the public calls
     dynamics_passes(system.model, ws, q_eff, dq_eff, system.imposed, ddq_imposed, tau,
-                    system.fixed_base, np.zeros(6), wrench, added, modal, full_outputs)
+                    system.fixed_base, np.zeros(6), wrench, added, modal, opaque(full_outputs))
     return (q_eff, dq_eff, ws.base_acceleration, ws.ddq, ws.tau, ws.body_wrench,
             ws.body_acceleration, ws.body_pose)
 
@@ -324,7 +329,7 @@ def derivative(system, t, anchor, y, out):
     out[Q_START + nq:zs] = ddq
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def energies(system, base_pose, base_twist, q, dq):
     """Spatial momentum (6,) world frame, kinetic, gravitational and elastic energy (J) of
     :func:`~softloco.dynamics.kinematics.system_invariants` (modal bodies included)."""
