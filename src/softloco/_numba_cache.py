@@ -5,11 +5,12 @@ Numba keys a cached function on the modification stamp of the file that defines 
 functions it calls: after an edit of ``dynamics/kernels.py``, a cached integrator loop that
 inlined the old kernel would still load. At import, softloco hashes its own sources and, when
 the hash changed since the cache was written, deletes the package's cache files so that every
-kernel is recompiled from the current code. Only the sources that use Numba count: editing a
+kernel is recompiled from the current code. Only the sources that import Numba count: editing a
 scenario, a plot or the command line does not cost a recompilation.
 """
 
 import hashlib
+import re
 import warnings
 from pathlib import Path
 
@@ -26,12 +27,17 @@ _ROOT = Path(__file__).resolve().parent
 _STAMP = _ROOT / "__pycache__" / "softloco-numba-sources.sha256"
 
 
+#: a source that imports Numba (and so may define compiled functions); a source that only
+#: mentions the word, in a docstring or a comment, does not count
+_IMPORTS_NUMBA = re.compile(rb"^[ \t]*(?:import|from)[ \t]+numba\b", re.MULTILINE)
+
+
 def sources_digest():
-    """SHA-256 of the package's Python sources that use Numba (paths and contents)."""
+    """SHA-256 of the package's Python sources that import Numba (paths and contents)."""
     digest = hashlib.sha256()
     for path in sorted(_ROOT.rglob("*.py")):
         content = path.read_bytes()
-        if b"numba" in content:
+        if _IMPORTS_NUMBA.search(content):
             digest.update(str(path.relative_to(_ROOT)).encode())
             digest.update(content)
     return digest.hexdigest()
