@@ -26,6 +26,8 @@ Usage::
 """
 
 import argparse
+import contextlib
+import io
 import re
 import time
 
@@ -86,7 +88,8 @@ def pyelastica_snake(n_elem=50, dt=1e-4, final_time=FINAL_TIME, damping=2e-3):
     sim.finalize()
     steps = int(final_time / dt)
     start = time.perf_counter()
-    ea.integrate(ea.PositionVerlet(), sim, final_time, steps, progress_bar=False)
+    with contextlib.redirect_stdout(io.StringIO()):   # PyElastica prints its final time
+        ea.integrate(ea.PositionVerlet(), sim, final_time, steps, progress_bar=False)
     wall = time.perf_counter() - start
     return (np.array(record["time"]), np.array(record["com"]), np.array(record["velocity"]),
             wall, steps)
