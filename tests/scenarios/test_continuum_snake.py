@@ -6,11 +6,13 @@ oscillation, PyElastica's projected mean forward velocity is V and the lateral o
 rest on the ground the snake's contact carries its weight; its muscle wave, once in, moves it.
 """
 
+import json
 import math
 
 import numpy as np
 import pytest
 
+from softloco.cli import main
 from softloco.scenarios import continuum_snake as snake
 
 
@@ -37,3 +39,18 @@ def test_shipped_snake_holds_its_weight_and_starts_to_crawl():
     # the muscle wave bends the body in the ground's plane: it moves laterally and stays down
     assert np.ptp(run.com_position[:, 0]) > 1e-3
     assert np.ptp(run.com_position[:, 1]) < 1e-4
+
+
+def test_a_run_shorter_than_the_post_processing_keeps_its_outputs(tmp_path, capsys):
+    """0.2 s (a tenth of a period): the command completes with the result file, the metrics
+    (the mean velocities None) and the top views; only the projected-velocity plot is left out."""
+    assert main(["run", "continuum-snake", "--periods", "0.1", "--no-animation",
+                 "--out", str(tmp_path)]) == 0
+    assert "error" not in capsys.readouterr().err
+    written = {path.name for path in tmp_path.iterdir()}
+    assert {"continuum_snake.h5", "continuum_snake_metrics.json",
+            "continuum_snake_snapshots.png"} <= written
+    assert "continuum_snake_velocity.png" not in written
+    metrics = json.loads((tmp_path / "continuum_snake_metrics.json").read_text())
+    assert metrics["mean_forward_velocity_m_s"] is None
+    assert metrics["duration_s"] == pytest.approx(0.2)

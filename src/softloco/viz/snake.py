@@ -53,9 +53,13 @@ def plot_snapshots(run, path, count=8):
 
 
 def write_figures(run, folder):
-    """The velocity plot and the top views, as PNG files in ``folder``; returns their paths."""
-    return [plot_velocity(run, folder / "continuum_snake_velocity.png"),
-            plot_snapshots(run, folder / "continuum_snake_snapshots.png")]
+    """The velocity plot and the top views, as PNG files in ``folder``; returns their paths.
+    The velocity plot needs the direction of travel of PyElastica's post-processing: a run
+    shorter than its three periods has the top views only (its metrics say None)."""
+    paths = []
+    if run.metrics["mean_forward_velocity_m_s"] is not None:
+        paths.append(plot_velocity(run, folder / "continuum_snake_velocity.png"))
+    return paths + [plot_snapshots(run, folder / "continuum_snake_snapshots.png")]
 
 
 def animate(run, path, frames=120, fps=20):
