@@ -23,6 +23,13 @@ def test_animate_writes_a_playable_mp4(short_result, tmp_path, capsys):
     assert first.std() > 1.0        # a picture, not a blank frame
 
 
+def test_animate_overwrites_an_earlier_animation(short_result, tmp_path):
+    out = tmp_path / "swimmer.mp4"
+    for frames in (3, 4):           # '--out' names a file here: an existing one is replaced
+        assert main(["animate", str(short_result), "--out", str(out), "--frames", str(frames)]) == 0
+        assert imageio_ffmpeg.count_frames_and_secs(str(out))[0] == frames
+
+
 def test_without_ffmpeg_a_gif(short_result, tmp_path, monkeypatch):
     monkeypatch.setattr(animation, "_ffmpeg_available", lambda: False)
     assert main(["animate", str(short_result), "--out", str(tmp_path / "a.mp4"),

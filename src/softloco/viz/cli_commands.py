@@ -35,7 +35,7 @@ def _view(args):
 def _animate(args):
     from softloco.viz.movie import animate_result
 
-    out = Path(args.out) if args.out else Path(args.result).with_name(
+    out = Path(args.movie) if args.movie else Path(args.result).with_name(
         Path(args.result).stem + "_animation.mp4")
     written = animate_result(args.result, out, frames=args.frames, fps=args.fps)
     print(f"softloco: animation written to {written}")
@@ -66,7 +66,8 @@ def add_viewer_commands(commands):
         description="Animate any result file in 3-D (the view following the base): MP4 "
                     "through imageio-ffmpeg's ffmpeg, an animated GIF if it is missing.")
     animate.add_argument("result", help="the result file (HDF5)")
-    animate.add_argument("--out", default=None,
+    # a file, not the output folder that '--out' (dest 'out') names in the other commands
+    animate.add_argument("--out", dest="movie", default=None,
                          help="output file (default <result>_animation.mp4 next to it)")
     animate.add_argument("--frames", type=_positive("--frames", int, 100000), default=100,
                          help="frames, evenly spaced over the run (default 100)")
