@@ -12,6 +12,14 @@ import numpy as np  # noqa: E402
 from matplotlib import animation  # noqa: E402
 
 
+def save_figure(fig, path):
+    """Write ``fig`` to ``path`` (PNG at 120 dpi, the resolution of every softloco figure) and
+    close it; returns ``path``."""
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path
+
+
 def frame_samples(samples, frames):
     """Indices of at most ``frames`` evenly spaced samples among ``samples``."""
     return np.linspace(0, samples - 1, min(frames, samples)).astype(int)

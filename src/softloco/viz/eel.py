@@ -6,16 +6,11 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from softloco.viz.animation import frame_samples, save_animation  # noqa: E402
+from softloco.viz.animation import frame_samples, save_animation, save_figure  # noqa: E402
 
 POWER_TERMS = (("actuation", "actuation"), ("wake", "shed into the wake"),
                ("internal", "internal damping"), ("drag", "resistive drag"))
 
-
-def _save(fig, path):
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return path
 
 
 def _swimming_frame(run):
@@ -47,7 +42,7 @@ def plot_midlines(run, path, count=10):
     ax.set_xlabel("along the swimming direction [m] (head first, to the left)")
     ax.set_ylabel("lateral [m]")
     ax.set_title(f"Midlines over the last cycle ({count} instants, T = {p.period:.3g} s)")
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 def plot_speed(run, path):
@@ -71,7 +66,7 @@ def plot_speed(run, path):
     ax.legend(fontsize=8)
     ax.set_title(f"Swimming from rest: U = {run.metrics['speed_m_s']:.3g} m/s, "
                  f"U/V = {run.metrics['slip_U_over_V']:.3g}")
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 def plot_power(run, path):
@@ -95,7 +90,7 @@ def plot_power(run, path):
     ax_bar.set_xticks(range(len(keys)), ["actuation", "wake", "internal", "drag", "dE/dt"],
                       rotation=45)
     ax_bar.set_title("Means, last cycle [W]")
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 def write_figures(run, folder):

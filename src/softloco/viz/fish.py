@@ -8,13 +8,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from softloco.viz.animation import frame_samples, save_animation  # noqa: E402
-
-
-def _save(fig, path):
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return path
+from softloco.viz.animation import frame_samples, save_animation, save_figure  # noqa: E402
 
 
 def _vortices(ax, run, t, window, dx=0.0, dy=0.0):
@@ -53,7 +47,7 @@ def plot_snapshots(run, path, count=6):
     ax.set_xlabel("x - x_body [m] (stream along +x)")
     ax.set_yticks([])
     ax.set_title("Dead fish over one vortex period" + ("" if run.vortices else " (no vortices)"))
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 def plot_head_trajectory(run, path):
@@ -70,7 +64,7 @@ def plot_head_trajectory(run, path):
     ax_x.set_ylabel("x [m]")
     ax_x.grid(alpha=0.3)
     ax_x.legend()
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 def plot_lateral_oscillation(run, path):
@@ -91,7 +85,7 @@ def plot_lateral_oscillation(run, path):
     ax.legend(lines, [ln.get_label() for ln in lines], fontsize=8)
     omega_s = run.parameters.passage_frequency
     ax.set_title(f"Lateral oscillation; vortex passage omega_s = {omega_s:.2f} rad/s")
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 def write_figures(run, folder):

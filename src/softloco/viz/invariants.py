@@ -1,9 +1,6 @@
 """Plots of conserved quantities over a run."""
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
+from softloco.viz.animation import plt, save_figure
 
 
 def plot_invariants(times, momentum, energy, path):
@@ -19,9 +16,7 @@ def plot_invariants(times, momentum, energy, path):
     ax_e.set_ylabel("(E(t) - E(0)) / E(0)")
     ax_e.set_xlabel("time [s]")
     ax_e.set_title("Kinetic energy drift")
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return path
+    return save_figure(fig, path)
 
 
 def plot_overview(trajectory, path):
@@ -38,6 +33,4 @@ def plot_overview(trajectory, path):
     ax_e.set_ylabel("energy [J]")
     ax_e.set_xlabel("time [s]")
     ax_e.legend(ncol=3, fontsize=8)
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return path
+    return save_figure(fig, path)

@@ -8,7 +8,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from softloco.viz.animation import frame_samples, save_animation  # noqa: E402
+from softloco.viz.animation import frame_samples, save_animation, save_figure  # noqa: E402
 
 
 def _time_plot(run, series, ylabel, title, path, weight=False):
@@ -23,9 +23,7 @@ def _time_plot(run, series, ylabel, title, path, weight=False):
     ax.set_title(f"MAV ({run.parameters.name} parameters): {title}")
     ax.legend()
     ax.grid(alpha=0.3)
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return path
+    return save_figure(fig, path)
 
 
 def plot_angles(run, path):
@@ -105,9 +103,7 @@ def plot_hover(run, path):
         ax.legend(fontsize=7, loc="best")
         ax.grid(alpha=0.3)
     axes[0].set_title(f"MAV ({run.parameters.name} parameters) under the hover controller")
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return path
+    return save_figure(fig, path)
 
 
 def write_figures(run, folder):

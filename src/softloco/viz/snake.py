@@ -4,7 +4,7 @@ animation seen from above (the ground plane is (z, x))."""
 
 from softloco.bodies.readout import beam_shape_series
 from softloco.scenarios.continuum_snake import BEAM, PERIOD, projected_velocity
-from softloco.viz.animation import frame_samples, plt, save_animation
+from softloco.viz.animation import frame_samples, plt, save_animation, save_figure
 
 
 def _centrelines(run):
@@ -12,12 +12,6 @@ def _centrelines(run):
     _, frames = beam_shape_series(run.spec.model, run.trajectory, BEAM)
     return frames[:, :, :3, 3]
 
-
-def _save(fig, path):
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return path
 
 
 def plot_velocity(run, path):
@@ -34,7 +28,8 @@ def plot_velocity(run, path):
     ax.set_ylabel("centre-of-mass velocity (m/s)")
     ax.grid(True)
     ax.legend()
-    return _save(fig, path)
+    fig.tight_layout()
+    return save_figure(fig, path)
 
 
 def plot_snapshots(run, path, count=8):
@@ -49,7 +44,8 @@ def plot_snapshots(run, path, count=8):
     ax.set_ylabel("x (m)")
     ax.set_aspect("equal")
     ax.legend(fontsize=7)
-    return _save(fig, path)
+    fig.tight_layout()
+    return save_figure(fig, path)
 
 
 def write_figures(run, folder):
