@@ -119,26 +119,19 @@ def _result_file(args, name):
     return _output_folder(args) / f"{name}.h5"
 
 
-def _number_or_text(text):
-    """``text`` as a float if it reads as one, else as is (the check names the field)."""
-    try:
-        return float(text)
-    except ValueError:
-        return text
-
-
 def _hover_control(args):
     """The :class:`~softloco.scenarios.mav_control.HoverControl` of the options, None with
     ``--open-loop``."""
     from softloco.errors import SoftlocoError, field_error
     from softloco.scenarios.mav_control import HoverControl
+    from softloco.validation import number_or_text
 
     if args.open_loop:
         return None
     if args.tethered:
         raise field_error(SoftlocoError, "--tethered", True, "holds the body still: use it "
                           "with --open-loop (the controller flies a free body)")
-    gains = {name: [_number_or_text(v) for v in getattr(args, name)]
+    gains = {name: [number_or_text(v) for v in getattr(args, name)]
              for name in ("altitude_gains", "pitch_gains", "roll_gains")
              if getattr(args, name) is not None}
     return HoverControl(pitch=math.radians(args.pitch), climb=args.climb, **gains)

@@ -78,6 +78,15 @@ def as_number(value, field, error=StateError, minimum=None, inclusive=False, all
     return number
 
 
+def number_or_text(text):
+    """``text`` (a string read from a command line or a CSV cell) as a float if it reads as
+    one, else as it is, for a later check to name the field."""
+    try:
+        return float(text)
+    except ValueError:
+        return text
+
+
 def as_flag(value, field, error=StateError):
     """Return ``value`` as a bool or raise ``error`` naming ``field`` unless it is True or False."""
     if not isinstance(value, bool | np.bool_):

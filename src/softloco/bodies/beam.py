@@ -34,6 +34,16 @@ def _positive(value, field_name):
     return as_number(value, field_name, ModelError, minimum=0.0)
 
 
+@dataclass(frozen=True, eq=False)
+class _ConstantField:
+    """X (n,) -> the (n, 6) rows of one constant 6-vector (a class, so that beams pickle)."""
+
+    constant: np.ndarray
+
+    def __call__(self, X):
+        return np.broadcast_to(self.constant, (np.size(X), 6)).copy()
+
+
 def _field6(value, field_name, allow_zero=True):
     """A function X -> (n, 6) from a (6,) constant or a callable; checked at use."""
     if callable(value):
@@ -41,7 +51,7 @@ def _field6(value, field_name, allow_zero=True):
     constant = as_float_array(value, (6,), field_name, ModelError)
     if np.any(constant < 0.0) or (not allow_zero and np.any(constant <= 0.0)):
         raise field_error(ModelError, field_name, constant.tolist(), "must be >= 0")
-    return lambda X: np.broadcast_to(constant, (np.size(X), 6)).copy()
+    return _ConstantField(constant)
 
 
 @dataclass(frozen=True)
@@ -109,10 +119,7 @@ class Beam:
         object.__setattr__(self, "_damping", _field6(self.damping, "damping"))
         rest = self.rest_strain
         if not callable(rest):
-            constant = as_float_array(rest, (6,), "rest_strain", ModelError)
-
-            def rest(X):
-                return np.broadcast_to(constant, (np.size(X), 6)).copy()
+            rest = _ConstantField(as_float_array(rest, (6,), "rest_strain", ModelError))
         object.__setattr__(self, "_rest", rest)
         if self.stiffness is not None:
             object.__setattr__(self, "_stiffness", _field6(self.stiffness, "stiffness"))

@@ -12,13 +12,34 @@ import numpy as np
 from softloco.errors import ModelError, field_error
 
 
+@dataclass(frozen=True)
+class ConstantProfile:
+    """The size ``value`` (m) at every abscissa; a class rather than a closure, so that models
+    pickle (studies send them to worker processes)."""
+
+    value: float
+
+    def __call__(self, X):
+        return np.full(np.shape(X), self.value)
+
+
+@dataclass(frozen=True, eq=False)
+class TabulatedProfile:
+    """Sizes (m) interpolated linearly between samples at increasing abscissae X (m)."""
+
+    samples: np.ndarray
+    sizes: np.ndarray
+
+    def __call__(self, X):
+        return np.interp(X, self.samples, self.sizes)
+
+
 def profile(value, field):
     """A function ``X (array, m) -> size (array, m)`` from a number, a callable or a table."""
     if callable(value):
         return value
     if isinstance(value, int | float | np.number) and not isinstance(value, bool):
-        number = float(value)
-        return lambda X: np.full(np.shape(X), number)
+        return ConstantProfile(float(value))
     try:
         if isinstance(value, str):
             raise TypeError
@@ -30,7 +51,7 @@ def profile(value, field):
             np.diff(samples) <= 0):
         raise field_error(ModelError, field, value,
                           "a table needs increasing X samples and as many sizes")
-    return lambda X: np.interp(X, samples, sizes)
+    return TabulatedProfile(samples, sizes)
 
 
 def check_sizes(sizes, X, field):

@@ -17,6 +17,7 @@ from dataclasses import asdict
 from pathlib import Path
 
 from softloco.study.spec import StudyError
+from softloco.validation import number_or_text
 
 #: the summary's columns before the parameters and after the metrics
 HEAD = ("id", "label", "status")
@@ -157,14 +158,7 @@ def _json_number(value):
 def read_summary(path):
     """The rows of a ``summary.csv`` ({column: value}, numbers as floats where they parse)."""
     with open(path, newline="", encoding="utf-8") as f:
-        return [{key: _number(value) for key, value in row.items()} for row in csv.DictReader(f)]
-
-
-def _number(text):
-    try:
-        return float(text)
-    except ValueError:
-        return text
+        return [{key: number_or_text(value) for key, value in row.items()} for row in csv.DictReader(f)]
 
 
 def finite(value):
