@@ -26,6 +26,9 @@ softloco and Pinocchio agree (a wrong answer is never timed). The table gives mi
 call, the ratios softloco/pin, and the log-log slope of time against body count (fit for
 n >= 50). Targets: ratio <= 1.0 from 50 bodies on, slope <= 1.1.
 
+``--cpu-time`` times with the thread's CPU clock instead of the wall clock, for a machine
+loaded by other work.
+
 Usage::
 
     python benchmarks/bench_forward_dynamics.py            # 10, 50, 100, 200, 500 bodies
@@ -211,6 +214,11 @@ def evaluation_function(model, state, tau):
     return evaluations, accelerations
 
 
+#: the clock of the timings: wall time, or with ``--cpu-time`` this thread's CPU time (on a
+#: machine loaded by other work, the time the process waits for a core is left out)
+CLOCK = {"timer": time.perf_counter}
+
+
 def best_times(functions, repeat, min_time):
     """Best seconds per call of each function, over ``repeat`` rounds.
 
@@ -220,7 +228,7 @@ def best_times(functions, repeat, min_time):
     """
     timers, numbers = {}, {}
     for name, function in functions.items():
-        timer = timeit.Timer(function)
+        timer = timeit.Timer(function, timer=CLOCK["timer"])
         number = 1
         while True:
             elapsed = timer.timeit(number)
@@ -348,6 +356,15 @@ def slope(rows, key, n_min=50):
     return float(np.polyfit(np.log(n), np.log(t), 1)[0])
 
 
+def cost_per_joint(rows, key="kernel"):
+    """Seconds per added joint: the least-squares slope of ``key``'s time against body count
+    (NaN with fewer than two sizes)."""
+    if len(rows) < 2:
+        return float("nan")
+    n, t = np.array([(r["n"], r[key]) for r in rows], dtype=float).T
+    return float(np.polyfit(n, t, 1)[0])
+
+
 def print_table(rows):
     has_pin = all("pin" in r for r in rows)
     header = (f"{'bodies':>6} {'joint':>9} {'topology':>9} {'pin us':>9} {'softloco us':>12} "
@@ -378,6 +395,14 @@ def print_table(rows):
               "(softloco's 'rel err' is against that solve):")
         for r in wrong:
             print(f"  {r['n']:4d} bodies, {r['topology']}: {r['err_pin_aba']:.1e}")
+    per_joint = {(r["joint"], r["topology"]): cost_per_joint(
+        [x for x in rows if (x["joint"], x["topology"]) == (r["joint"], r["topology"])])
+        for r in rows}
+    print("\nkernel time per joint (least-squares slope of time against bodies):")
+    for (joint, topology), cost in sorted(per_joint.items()):
+        revolute = per_joint.get(("revolute", topology), float("nan"))
+        print(f"  {joint:>9} {topology:>9}: {cost * 1e6:6.3f} us per joint, "
+              f"{cost / revolute:4.2f} x a revolute joint (target for 3-DoF joints: <= 2)")
     print()
     print("log-log slope of time against bodies (n >= 50):")
     groups = sorted({(r["joint"], r["topology"]) for r in rows})
@@ -415,6 +440,8 @@ def main(argv=None):
                         help="smoke run: sizes 10 50 100, 3 repeats, short loops")
     parser.add_argument("--sizes", type=int, nargs="+", help="body counts (base included)")
     parser.add_argument("--repeat", type=int, help="timeit repeats, best kept (default 7)")
+    parser.add_argument("--cpu-time", action="store_true",
+                        help="time with the thread's CPU clock (a loaded machine)")
     parser.add_argument("--min-time", type=float,
                         help="seconds per timing loop (default 0.05, quick 0.005)")
     parser.add_argument("--topology", choices=TOPOLOGIES, nargs="+", default=list(TOPOLOGIES))
@@ -424,6 +451,8 @@ def main(argv=None):
     sizes = args.sizes or (QUICK_SIZES if args.quick else FULL_SIZES)
     repeat = args.repeat or (3 if args.quick else 7)
     min_time = args.min_time or (0.005 if args.quick else 0.05)
+    if args.cpu_time:
+        CLOCK["timer"] = time.thread_time
     if min(sizes) < 2:
         parser.error("--sizes must be >= 2 (a base and at least one jointed body)")
 

@@ -12,8 +12,10 @@ and a :class:`~softloco.dynamics.workspace.WorkspaceData`:
 5. :func:`acceleration_pass`       eqs. 69-73: accelerations root to leaf, computed joint
                                    accelerations and torques, interbody wrenches.
 
-:func:`mixed_dynamics_kernel` runs them in order. The passes read and write the workspace's
-named arrays only: nothing is allocated, and a pass needs only what the earlier ones wrote.
+:func:`mixed_dynamics_kernel` runs them in order. When nothing is free (the base acceleration
+and every joint's imposed), :func:`inverse_pass`, the recursive Newton-Euler algorithm, replaces
+passes 3-5 (:func:`dynamics_passes` chooses). The passes read and write the workspace's named
+arrays only: nothing is allocated, and a pass needs only what the earlier ones wrote.
 
 Every twist, wrench and inertia of body j is expressed with world axes about the body's own
 origin p_j, with the base's translation removed (the dynamics is invariant under a
@@ -456,6 +458,94 @@ def _free_single_dof(K, C, IA, pA, S, U, u, D_inv, c, Ia, pa, j, s, q, dq, tau_i
             Ia[r, col] = Ia[col, r] = IA[j, r, col] - scaled * U[s, col]
 
 
+@numba.njit(cache=True, inline="always")
+def _free_three_dof(K, C, IA, pA, S, U, u, D_inv, c, Ia, pa, j, s, q, dq, tau_imposed):
+    """Eqs. 58-61 for a free three-DoF joint (spherical, 3-D beam strain joints) in scalars:
+    ``U = M^+ S`` (three rows) and ``M^+ c`` from one sweep over M^+, the joint-space inertia
+    ``k = S^T U`` (3x3, six entries), its inverse by an unrolled Cholesky factorisation
+    (exactly symmetric, the pivots judged as :func:`_joint_space_inertia` and
+    :func:`_spd_inverse` judge them), then ``Upsilon = M^+ - W U^T`` into ``Ia`` and
+    ``pa = pA + M^+ c + W (u - U^T c)`` with ``W = U k^-1``. The general form is in
+    :func:`articulated_pass`."""
+    s1, s2 = s + 1, s + 2
+    for r in range(6):
+        u0, u1, u2, bias = 0.0, 0.0, 0.0, 0.0
+        for col in range(6):
+            inertia = IA[j, r, col]
+            u0 += inertia * S[s, col]
+            u1 += inertia * S[s1, col]
+            u2 += inertia * S[s2, col]
+            bias += inertia * c[j, col]
+        U[s, r], U[s1, r], U[s2, r] = u0, u1, u2
+        pa[r] = pA[j, r] + bias
+    k00, k01, k02, k11, k12, k22 = 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
+    m0, m1, m2 = 0.0, 0.0, 0.0
+    g0, g1, g2 = tau_imposed[s], tau_imposed[s1], tau_imposed[s2]
+    for b in range(3):      # passive spring-damper
+        g0 -= K[s, b] * q[s + b] + C[s, b] * dq[s + b]
+        g1 -= K[s1, b] * q[s + b] + C[s1, b] * dq[s + b]
+        g2 -= K[s2, b] * q[s + b] + C[s2, b] * dq[s + b]
+    for r in range(6):
+        a0, a1, a2 = S[s, r], S[s1, r], S[s2, r]
+        b0, b1, b2 = U[s, r], U[s1, r], U[s2, r]
+        k00 += a0 * b0
+        k01 += a0 * b1
+        k02 += a0 * b2
+        k11 += a1 * b1
+        k12 += a1 * b2
+        k22 += a2 * b2
+        m0 += abs(a0 * b0)
+        m1 += abs(a1 * b1)
+        m2 += abs(a2 * b2)
+        g0 -= a0 * pA[j, r]
+        g1 -= a1 * pA[j, r]
+        g2 -= a2 * pA[j, r]
+    u[s], u[s1], u[s2] = g0, g1, g2
+    ratio = 1.0                 # NaN: left to propagate (a run reports the divergence)
+    for diagonal, magnitude in ((k00, m0), (k11, m1), (k22, m2)):
+        if magnitude > 0.0:
+            ratio = min(ratio, diagonal / magnitude)
+        elif magnitude == 0.0:
+            ratio = 0.0
+    l00 = l10 = l20 = l11 = l21 = l22 = math.nan
+    if ratio > PIVOT_TOLERANCE:  # Cholesky k = L L^T, pivots relative to their diagonal
+        l00 = math.sqrt(k00)
+        l10, l20 = k01 / l00, k02 / l00
+        pivot = k11 - l10 * l10
+        ratio = pivot / k11
+        if ratio > PIVOT_TOLERANCE:
+            l11 = math.sqrt(pivot)
+            l21 = (k12 - l20 * l10) / l11
+            pivot = k22 - l20 * l20 - l21 * l21
+            ratio = min(ratio, pivot / k22)
+            if ratio > PIVOT_TOLERANCE:
+                l22 = math.sqrt(pivot)
+    if ratio <= PIVOT_TOLERANCE:
+        raise SingularInertiaError(j, ratio)
+    i00, i11, i22 = 1.0 / l00, 1.0 / l11, 1.0 / l22                    # L^-1
+    i10 = -l10 * i00 * i11
+    i21 = -l21 * i11 * i22
+    i20 = -(l20 * i00 + l21 * i10) * i22
+    e00, e01, e02 = i00 * i00 + i10 * i10 + i20 * i20, i10 * i11 + i20 * i21, i20 * i22
+    e11, e12, e22 = i11 * i11 + i21 * i21, i21 * i22, i22 * i22         # k^-1 = L^-T L^-1
+    D_inv[s, 0], D_inv[s, 1], D_inv[s, 2] = e00, e01, e02
+    D_inv[s1, 0], D_inv[s1, 1], D_inv[s1, 2] = e01, e11, e12
+    D_inv[s2, 0], D_inv[s2, 1], D_inv[s2, 2] = e02, e12, e22
+    for r in range(6):
+        g0 -= U[s, r] * c[j, r]
+        g1 -= U[s1, r] * c[j, r]
+        g2 -= U[s2, r] * c[j, r]
+    for r in range(6):
+        b0, b1, b2 = U[s, r], U[s1, r], U[s2, r]
+        w0 = b0 * e00 + b1 * e01 + b2 * e02
+        w1 = b0 * e01 + b1 * e11 + b2 * e12
+        w2 = b0 * e02 + b1 * e12 + b2 * e22
+        pa[r] += w0 * g0 + w1 * g1 + w2 * g2
+        for col in range(r, 6):     # one triangle mirrored: exactly symmetric
+            Ia[r, col] = Ia[col, r] = IA[j, r, col] - (w0 * U[s, col] + w1 * U[s1, col]
+                                                       + w2 * U[s2, col])
+
+
 @numba.njit(cache=True)
 def articulated_pass(model, ws, q, dq, imposed, ddq_imposed, tau_imposed):
     """Backward recursion (eqs. 56-68), leaf to root: articulated inertias ``IA`` and bias
@@ -479,6 +569,8 @@ def articulated_pass(model, ws, q, dq, imposed, ddq_imposed, tau_imposed):
         i, d, s = parent[j], joint_dof[j], v_start[j]
         if d == 1 and not imposed[s]:
             _free_single_dof(K, C, IA, pA, S, U, u, D_inv, c, Ia, pa, j, s, q, dq, tau_imposed)
+        elif d == 3 and not imposed[s]:
+            _free_three_dof(K, C, IA, pA, S, U, u, D_inv, c, Ia, pa, j, s, q, dq, tau_imposed)
         elif d == 0 or imposed[s]:
             # bo(j) = 1 (eqs. 56-57): Upsilon = M_j^+, pa = pA + M^+ zeta_j, zeta = c + S ddq
             for r in range(6):
@@ -617,15 +709,83 @@ def acceleration_pass(model, ws, q, dq, imposed, ddq_imposed, tau_imposed, full_
         ws.base_acceleration[r] = body_acceleration[0, r]
 
 
+@numba.njit(cache=True, inline="always")
+def nothing_free(model, imposed, base_imposed):
+    """True when the base acceleration and every coordinate's are imposed (no modal body:
+    modal coordinates are always free): the inverse dynamics of :func:`inverse_pass`."""
+    if not base_imposed or model.has_modal:
+        return False
+    for k in range(imposed.shape[0]):
+        if not imposed[k]:
+            return False
+    return True
+
+
+@numba.njit(cache=True)
+def inverse_pass(model, ws, q, dq, ddq_imposed, base_acceleration_imposed, full_outputs):
+    """Recursive Newton-Euler inverse dynamics when nothing is free (:func:`nothing_free`), in
+    place of passes 3-5: no articulated inertia is needed. Root to leaf, the accelerations
+    (eqs. 69, 72 with every ``ddq`` imposed, ``A_0`` the imposed base acceleration) and each
+    body's own wrench ``f_j = M_j A_j + pA_j`` (eq. 53), into ``pA``; leaf to root, the
+    children's wrenches moved to their parent's origin and added (the backward Newton-Euler
+    recursion of the inverse model, what eqs. 56-62 reduce to when every ``bo(j) = 1``), the
+    torques ``tau_j = S_j^T f_j + K q + C dq`` (eq. 70). Outputs as :func:`acceleration_pass`
+    writes them, ``body_wrench[0]`` the wrench that drives the base as
+    :func:`base_acceleration_pass` writes it. Needs :func:`body_terms_pass`."""
+    parent, joint_dof, v_start = model.parent, model.joint_dof, model.v_start
+    K, C = model.joint_stiffness, model.joint_damping
+    poses, c, S, IA, pA, A = ws.poses, ws.c, ws.S, ws.IA, ws.pA, ws.A
+    a, f, arm, ddq, tau = ws.a, ws.f, ws.arm, ws.ddq, ws.tau
+    body_wrench, body_acceleration = ws.body_wrench, ws.body_acceleration
+    for k in range(ddq.shape[0]):
+        ddq[k] = ddq_imposed[k]
+    _rotate_twist_into(poses[0], base_acceleration_imposed, A[0])
+    for j in range(parent.shape[0]):
+        if j > 0:
+            d, s = joint_dof[j], v_start[j]
+            _arm_into(poses, j, parent[j], arm)
+            shift_twist_into(A[parent[j]], arm, a)
+            for r in range(6):
+                value = a[r] + c[j, r]                                      # eq. 69
+                for k in range(d):
+                    value += S[s + k, r] * ddq[s + k]                        # eq. 72
+                A[j, r] = value
+        matvec6_into(IA[j], A[j], f)
+        for r in range(6):
+            pA[j, r] += f[r]                                                # eq. 53
+        if full_outputs and j > 0:
+            _unrotate_twist_into(poses[j], A[j], body_acceleration[j])
+    for j in range(parent.shape[0] - 1, 0, -1):
+        d, s = joint_dof[j], v_start[j]
+        for k in range(d):                                                  # eq. 70
+            value = 0.0
+            for r in range(6):
+                value += S[s + k, r] * pA[j, r]
+            for b in range(d):   # the actuator supplies what the spring-damper does not
+                value += K[s + k, b] * q[s + b] + C[s + k, b] * dq[s + b]
+            tau[s + k] = value
+        if full_outputs:
+            _unrotate_twist_into(poses[j], pA[j], body_wrench[j])
+        _arm_into(poses, j, parent[j], arm)
+        shift_wrench_add_into(pA[j], arm, pA[parent[j]])
+    _unrotate_twist_into(poses[0], pA[0], body_wrench[0])
+    for r in range(6):      # the imposed values, not their round trip to world axes
+        body_acceleration[0, r] = ws.base_acceleration[r] = base_acceleration_imposed[r]
+
+
 @numba.njit(cache=True)
 def dynamics_passes(model, ws, q, dq, imposed, ddq_imposed, tau_imposed, base_imposed,
                     base_acceleration_imposed, external_wrench, added_inertia,
                     added_modal_inertia, full_outputs):
     """Passes 2-5 of the mixed algorithm, after :func:`kinematics_pass` (the step loop runs the
-    loads in between, on the poses and twists it wrote). Arguments as in
+    loads in between, on the poses and twists it wrote); when nothing is free
+    (:func:`nothing_free`), pass 2 then :func:`inverse_pass`. Arguments as in
     :func:`mixed_dynamics_kernel`."""
     body_terms_pass(model, ws, q, dq, tau_imposed, external_wrench, added_inertia,
                     added_modal_inertia)
+    if nothing_free(model, imposed, base_imposed):
+        inverse_pass(model, ws, q, dq, ddq_imposed, base_acceleration_imposed, full_outputs)
+        return
     articulated_pass(model, ws, q, dq, imposed, ddq_imposed, tau_imposed)
     base_acceleration_pass(ws, base_imposed, base_acceleration_imposed)
     acceleration_pass(model, ws, q, dq, imposed, ddq_imposed, tau_imposed, full_outputs)

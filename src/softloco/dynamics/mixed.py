@@ -13,7 +13,7 @@ import numba
 import numpy as np
 
 from softloco.dynamics.kernels import mixed_dynamics_kernel
-from softloco.dynamics.workspace import DynamicsResult, Workspace, shared_workspace
+from softloco.dynamics.workspace import DynamicsResult, Workspace, shared_workspace, workspace_at
 from softloco.errors import SingularInertiaError, StateError, field_error
 from softloco.state import State, check_state_for
 from softloco.validation import as_float_array
@@ -26,10 +26,6 @@ def _array(value, shape, field):
             and value.flags.c_contiguous):
         return value
     return np.ascontiguousarray(as_float_array(value, shape, field, copy=False))
-
-
-def _vector_or_zero(value, zeros, field):
-    return zeros if value is None else _array(value, zeros.shape, field)
 
 
 #: the empty arrays the kernels read as "no external wrench" and "no added inertia" (writable
@@ -103,11 +99,13 @@ _STATE_NOT_FINITE, _MASK_INADMISSIBLE, _INPUT_NOT_FINITE = 1, 2, 3
 
 
 @numba.njit(cache=True)
-def _checked_dynamics(ws, base_pose, base_twist, q, dq, imposed, ddq_imposed, tau_imposed,
+def _checked_dynamics(address, base_pose, base_twist, q, dq, imposed, ddq_imposed, tau_imposed,
                       base_imposed, base_acceleration, wrench, added, added_modal):
-    """:func:`mixed_dynamics_kernel` with every output on the workspace's model, after a
-    compiled check of the inputs' values; returns 0, or the code of what was wrong (nothing
-    computed)."""
+    """:func:`mixed_dynamics_kernel` with every output on the model of the workspace at
+    ``address`` (:attr:`Workspace.address`: an integer crosses into compiled code faster
+    than the structure), after a compiled check of the inputs' values; returns 0, or the code
+    of what was wrong (nothing computed)."""
+    ws = workspace_at(address)
     model = ws.model
     if not (_finite(base_pose) and _finite(base_twist) and _finite(q) and _finite(dq)):
         return _STATE_NOT_FINITE
@@ -166,52 +164,71 @@ def mixed_dynamics(model, state, imposed=None, joint_acceleration=None, joint_to
         The base (locomotion) acceleration, all joint accelerations and actuation torques, and
         the wrenches bodies transmit through their joints.
     """
+    mask = None if imposed is None else _imposed_mask(model, imposed)
+    return _solve(model, state, mask, joint_acceleration, joint_torque, external_wrench,
+                  added_inertia, base_acceleration, added_modal_inertia, workspace)
+
+
+def _solve(model, state, mask, joint_acceleration, joint_torque, external_wrench, added_inertia,
+           base_acceleration, added_modal_inertia, workspace):
+    """:func:`mixed_dynamics` with ``mask`` a checked (nv,) bool array, or None (nothing
+    imposed)."""
     if workspace is None:
         shared = shared_workspace(model)
         with shared.lock:
-            result = mixed_dynamics(model, state, imposed, joint_acceleration, joint_torque,
-                                    external_wrench, added_inertia, base_acceleration,
-                                    added_modal_inertia, workspace=shared)
+            result = _solve(model, state, mask, joint_acceleration, joint_torque,
+                            external_wrench, added_inertia, base_acceleration,
+                            added_modal_inertia, shared)
             return DynamicsResult(*(array.copy() for array in result))
-    if not isinstance(workspace, Workspace) or workspace.model is not model:
+    if workspace.__class__ is not Workspace or workspace.model is not model:
         check_state_for(model, state)
         raise field_error(StateError, "workspace", workspace,
                           "must be a softloco Workspace made for this model (Workspace(model))")
-    if type(state) is not State or state.q.shape != (model.nv,):
+    if state.__class__ is not State or state.q.shape[0] != model.nv:
         check_state_for(model, state)
-    mask = workspace.free if imposed is None else _imposed_mask(model, imposed)
-    ddq = _vector_or_zero(joint_acceleration, workspace.zero_coordinates, "joint_acceleration")
-    tau = _vector_or_zero(joint_torque, workspace.zero_coordinates, "joint_torque")
+    if mask is None:
+        mask = workspace.free
+    zeros = workspace.zero_coordinates
+    ddq = zeros if joint_acceleration is None else _array(joint_acceleration, zeros.shape,
+                                                          "joint_acceleration")
+    tau = zeros if joint_torque is None else _array(joint_torque, zeros.shape, "joint_torque")
     base_imposed = base_acceleration is not None
-    base_ddq = _vector_or_zero(base_acceleration, workspace.zero_twist, "base_acceleration")
+    base_ddq = (_array(base_acceleration, (6,), "base_acceleration") if base_imposed
+                else workspace.zero_twist)
     wrench = (NO_WRENCH if external_wrench is None
               else _array(external_wrench, (model.nb, 6), "external_wrench"))
     added = (NO_INERTIA if added_inertia is None
              else _array(added_inertia, (model.nb, 6, 6), "added_inertia"))
-    modal = modal_inertia_or_none(model, added_modal_inertia)
+    modal = (NO_MODAL_INERTIA if added_modal_inertia is None
+             else modal_inertia_or_none(model, added_modal_inertia))
     try:
-        code = _checked_dynamics(workspace.data, state.base_pose, state.base_twist, state.q,
+        code = _checked_dynamics(workspace.address, state.base_pose, state.base_twist, state.q,
                                  state.dq, mask, ddq, tau, base_imposed, base_ddq, wrench, added,
                                  modal)
     except SingularInertiaError as error:
         raise error.for_model(model) from None
+    if code:
+        _report(model, state, code, mask, ddq, tau, base_ddq, wrench, added, modal)
+    return workspace.result
+
+
+def _report(model, state, code, mask, ddq, tau, base_ddq, wrench, added, modal):
+    """Raise the StateError naming the input that :func:`_checked_dynamics` found wrong."""
     if code == _STATE_NOT_FINITE:
         state.check_finite()
     elif code == _MASK_INADMISSIBLE:
         _check_mask(model, mask)
-    elif code == _INPUT_NOT_FINITE:
-        for value, field in ((ddq, "joint_acceleration"), (tau, "joint_torque"),
-                             (base_ddq, "base_acceleration"), (wrench, "external_wrench"),
-                             (added, "added_inertia"), (modal, "added_modal_inertia")):
-            as_float_array(value, value.shape, field, copy=False)
-    return workspace.result
+    for value, field in ((ddq, "joint_acceleration"), (tau, "joint_torque"),
+                         (base_ddq, "base_acceleration"), (wrench, "external_wrench"),
+                         (added, "added_inertia"), (modal, "added_modal_inertia")):
+        as_float_array(value, value.shape, field, copy=False)
 
 
 def forward_dynamics(model, state, joint_torque=None, external_wrench=None, added_inertia=None,
                      base_acceleration=None, added_modal_inertia=None, workspace=None):
     """Forward dynamics: every joint torque imposed; see :func:`mixed_dynamics` for arguments."""
-    return mixed_dynamics(model, state, None, None, joint_torque, external_wrench,
-                          added_inertia, base_acceleration, added_modal_inertia, workspace)
+    return _solve(model, state, None, None, joint_torque, external_wrench, added_inertia,
+                  base_acceleration, added_modal_inertia, workspace)
 
 
 def inverse_dynamics(model, state, joint_acceleration=None, external_wrench=None,
@@ -224,6 +241,6 @@ def inverse_dynamics(model, state, joint_acceleration=None, external_wrench=None
     ``base_acceleration`` given, this is the classical inverse dynamics of a moving-base tree.
     See :func:`mixed_dynamics` for arguments.
     """
-    return mixed_dynamics(model, state, model.joint_coordinates, joint_acceleration, None,
-                          external_wrench, added_inertia, base_acceleration,
-                          added_modal_inertia, workspace)
+    return _solve(model, state, model.joint_coordinates, joint_acceleration, None,
+                  external_wrench, added_inertia, base_acceleration, added_modal_inertia,
+                  workspace)

@@ -49,8 +49,9 @@ from typing import NamedTuple
 
 import numba
 import numpy as np
-from numba.core import types
+from numba.core import cgutils, types
 from numba.experimental import structref
+from numba.extending import intrinsic
 
 from softloco.errors import StateError, field_error
 from softloco.model.data import MODEL_DATA_TYPE
@@ -158,6 +159,37 @@ def new_workspace_data(model, nb, nv, NE):
     return ws
 
 
+@intrinsic
+def _meminfo_address(typingctx, ws):
+    """The address of the structure ``ws``'s meminfo, an integer (no reference taken)."""
+    def codegen(context, builder, signature, args):
+        meminfo = cgutils.create_struct_proxy(signature.args[0])(
+            context, builder, value=args[0]).meminfo
+        return builder.ptrtoint(meminfo, cgutils.intp_t)
+    return types.intp(ws), codegen
+
+
+@intrinsic
+def workspace_at(typingctx, address):
+    """The :class:`WorkspaceData` whose meminfo is at ``address`` (from :func:`address_of`),
+    a new reference, in compiled code. Passing a structure from Python costs about 1 us (its
+    Numba type is found by a Python call); an integer, about 0.05 us. The address is valid
+    while the Python proxy it was taken from lives (:class:`Workspace` keeps it)."""
+    def codegen(context, builder, signature, args):
+        ws = cgutils.create_struct_proxy(WORKSPACE_TYPE)(context, builder)
+        ws.meminfo = builder.inttoptr(args[0], cgutils.voidptr_t)
+        value = ws._getvalue()
+        context.nrt.incref(builder, WORKSPACE_TYPE, value)
+        return value
+    return WORKSPACE_TYPE(types.intp), codegen
+
+
+@numba.njit(cache=True)
+def address_of(ws):
+    """The address :func:`workspace_at` takes, of the :class:`WorkspaceData` ``ws``."""
+    return _meminfo_address(ws)
+
+
 @numba.njit(cache=True)
 def _outputs(ws):
     return (ws.base_acceleration, ws.ddq, ws.tau, ws.body_wrench, ws.body_acceleration,
@@ -216,6 +248,8 @@ class Workspace:
         self.data = new_workspace_data(model.data, model.nb, model.nv,
                                        model.modal_point_shapes.shape[3])
         self.result = DynamicsResult(*_outputs(self.data))
+        #: what compiled entry points take in place of ``data`` (:func:`workspace_at`)
+        self.address = address_of(self.data)
         #: the inputs of a call that gives none: no coordinate imposed, zero vectors (writable
         #: like the caller's arrays, so both share one compiled specialisation; never written)
         self.free = np.zeros(model.nv, dtype=np.bool_)
