@@ -40,7 +40,10 @@ body_acceleration   (nb, 6)           d eta_j/dt, body frame (output)
 
 The remaining fields are (6,), (6, 6), (4, 4), (NE, NE), (6, NE) and (2, NE) scratch of the
 passes, and ``model``, the model's :class:`~softloco.model.data.ModelData` (a call from Python
-then passes one structure: each costs about 0.5 us to pass).
+then passes one structure). The public calls pass not even that: a structure costs about 1 us
+to pass from Python (Numba types it by a call into Python), an integer about 0.05 us, so they
+pass :attr:`Workspace.address` and compiled code rebuilds the structure
+(:func:`workspace_at`).
 """
 
 import threading
@@ -238,6 +241,8 @@ class Workspace:
     ----------
     model : Model               the model it was made for (a call with another raises).
     data : WorkspaceData        the compiled side.
+    address : int               where ``data`` is, for :func:`workspace_at` (valid while
+                                this workspace lives).
     result : DynamicsResult     views into the outputs, rewritten by every call.
     """
 
