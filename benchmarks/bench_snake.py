@@ -10,7 +10,7 @@ friction), MuscleTorques (beta spline 17.4, 48.5, 5.4, 14.7 N m, wavelength 0.97
 lifts off the ground and PyElastica's state becomes NaN within 8 to 14 s at every step tried;
 a damper 25 times stronger (0.05 1/s, a drag of 0.2 % of the friction) keeps it down, and
 those runs are the reference. softloco runs the shipped
-``continuum-snake.toml`` (a planar Kirchhoff beam with the penalty ground contact, Radau).
+``continuum-snake.toml`` (a planar Kirchhoff beam with the penalty ground contact, RK4).
 
 Printed: for each run the mean forward and lateral velocities as PyElastica's post-processing
 computes them (``softloco.scenarios.continuum_snake.projected_velocity``), the wall time and
@@ -23,6 +23,7 @@ Usage::
 
     python benchmarks/bench_snake.py            # full (about 15 minutes on a loaded machine)
     python benchmarks/bench_snake.py --quick    # smoke run (CI): both codes over 0.5 s
+    python benchmarks/bench_snake.py --speed 3  # the speed pair only, alternately, 3 rounds
 """
 
 import argparse
@@ -167,9 +168,13 @@ def quick():
 PYELASTICA_CASES = ((50, 1e-4, 2e-3), (50, 5e-5, 2e-3), (50, 1e-4, 0.05), (50, 5e-5, 0.05),
                     (50, 2.5e-5, 0.05), (100, 2.5e-5, 0.05))
 #: softloco's runs: (segments, contact points per segment, v_eps m/s, RK4 step s)
-SOFTLOCO_CASES = ((10, 1, 1e-2, 5e-4), (20, 1, 1e-2, 5e-4), (20, 1, 3e-3, 5e-4),
-                  (20, 1, 1e-3, 2.5e-4), (20, 3, 1e-2, 5e-4), (50, 1, 1e-2, 2.5e-4),
-                  (50, 1, 1e-3, 1e-4))
+SOFTLOCO_CASES = ((10, 1, 1e-2, 5e-4), (20, 1, 1e-2, 5e-4), (20, 1, 1e-2, 1e-3),
+                  (20, 1, 1e-2, 1.1e-3), (20, 1, 3e-3, 5e-4), (20, 1, 1e-3, 2.5e-4),
+                  (20, 3, 1e-2, 5e-4), (50, 1, 1e-2, 2.5e-4), (50, 1, 1e-3, 1e-4))
+#: the pair compared for speed at equal accuracy (about 1.5 % from each code's converged value):
+#: PyElastica's example (50 elements, its step 1e-4 s) and softloco's 20 segments at RK4's
+#: largest stable step (1e-3 s; 1.1e-3 s is past the stiffest bending mode's bound)
+SPEED_PAIR = ((50, 1e-4, 0.05), (20, 1, 1e-2, 1e-3))
 
 
 def full():
@@ -193,17 +198,48 @@ def full():
             position, velocity, wall, steps, "" if status == "completed" else f"  {status}")
     for reference in PYELASTICA_CASES[2:]:
         theirs = pyelastica[reference]
-        for key in ((20, 1, 1e-2, 5e-4), (50, 1, 1e-2, 2.5e-4)):
+        for key in (SPEED_PAIR[1], (50, 1, 1e-2, 2.5e-4)):
             mine = ours[key]
             print(f"softloco {key[0]} segm. against PyElastica {reference[0]} elem., dt "
                   f"{reference[1]:g}, damper {reference[2]:g}: mean forward velocity "
                   f"{mine[0] / theirs[0] - 1.0:+.4f}, wall-time ratio {theirs[2] / mine[2]:.1f}")
 
 
+def speed(rounds, final_time=FINAL_TIME):
+    """The speed pair (:data:`SPEED_PAIR`) run alternately ``rounds`` times over
+    ``final_time`` (s): each round's mean forward velocities, wall times and their ratio, then
+    the median ratio (the machine's load changes between rounds, less within one)."""
+    (n_elem, dt, damping), (segments, gauss, slip, step) = SPEED_PAIR
+    ratios = []
+    for k in range(rounds):
+        run_times, com, velocity, wall, steps = pyelastica_snake(n_elem, dt, final_time, damping)
+        theirs = _row("PyElastica", f"{n_elem} elem., dt {dt:g} s, damper {damping:g}", run_times,
+                      com, velocity, wall, steps)
+        if k == 0:
+            softloco_snake(run_times[:31], segments, gauss, slip, method="rk4", dt=step)
+        position, velocity, wall, steps, status = softloco_snake(
+            run_times, segments, gauss, slip, method="rk4", dt=step)
+        ours = _row("softloco", f"{segments} segm., {gauss} pt, v_eps {slip:g}, dt {step:g}",
+                    run_times, position, velocity, wall, steps,
+                    "" if status == "completed" else f"  {status}")
+        ratios.append(theirs[2] / ours[2])
+        print(f"  round {k + 1}: wall-time ratio {ratios[-1]:.1f}", flush=True)
+    print(f"speed at equal accuracy: median wall-time ratio {np.median(ratios):.1f} over "
+          f"{rounds} rounds (min {min(ratios):.1f}, max {max(ratios):.1f})")
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="smoke run (CI)")
-    (quick if parser.parse_args().quick else full)()
+    parser.add_argument("--speed", type=int, metavar="ROUNDS",
+                        help="only the speed pair, alternately, ROUNDS times")
+    args = parser.parse_args()
+    if args.quick:
+        quick()
+    elif args.speed:
+        speed(args.speed)
+    else:
+        full()
 
 
 if __name__ == "__main__":

@@ -232,10 +232,6 @@ class TabulatedStrainField(BeamLaw):
                 for (dof, _), row in zip(pairs, rows, strict=True)]
 
 
-#: samples per second per Hz (and at least per ramp) of the linear ramp's spline correction
-_RAMP_SAMPLES = 256
-
-
 class TorqueWave(BeamTorqueLaw):
     """A travelling wave of muscle torque along a beam (PyElastica's MuscleTorques), keyed by
     the beam's name in ``torques``: the couple (N m) between the segments at the node X,
@@ -274,29 +270,17 @@ class TorqueWave(BeamTorqueLaw):
         self.from_tip = from_tip
         self.component = STRAIN_NAMES[_component(component)]
 
-    def _ramp_correction(self, amplitude, phase):
-        """The torque profile ``amplitude (t / ramp - 1) sin(omega t + phase)`` on [0, ramp],
-        zero after: added to the unramped harmonic it gives the linear ramp (a C2 spline
-        through 256 samples per period and per ramp, within 1e-7 of the largest torque)."""
-        omega = 2.0 * math.pi * self.frequency
-        count = 1 + int(math.ceil(_RAMP_SAMPLES * max(1.0, self.ramp * abs(self.frequency))))
-        t = np.linspace(0.0, self.ramp, count)
-        return TorqueProfile(Tabulated(t, amplitude * (t / self.ramp - 1.0)
-                                       * np.sin(omega * t + phase)))
-
     def joint_torques(self, model, layout, field):
-        """Per strain joint: the harmonic ``tau(X_k) L_k`` and, with a ramp, its correction."""
+        """Per strain joint: the torque profile ``tau(X_k, t) L_k``, a :class:`Harmonic` with
+        a linear ramp."""
         pairs = _joint_coordinates(model, layout, STRAIN_NAMES.index(self.component), field)
         X = np.array([x for _, x in pairs])
         sigma = layout.beam.length - X if self.from_tip else X
         amplitude = self.amplitude.at(sigma, layout, field) * np.array(layout.joint_lengths)
-        laws = []
-        for (dof, _), a, s in zip(pairs, amplitude, sigma, strict=True):
-            phase = self.phase - 2.0 * math.pi * s / self.wavelength
-            laws.append((dof, TorqueProfile(Harmonic(a, self.frequency, phase - 0.5 * math.pi))))
-            if self.ramp > 0.0:
-                laws.append((dof, self._ramp_correction(a, phase)))
-        return laws
+        return [(dof, TorqueProfile(Harmonic(a, self.frequency, self.phase - 0.5 * math.pi
+                                             - 2.0 * math.pi * s / self.wavelength,
+                                             ramp=self.ramp, ramp_shape="linear")))
+                for (dof, _), a, s in zip(pairs, amplitude, sigma, strict=True)]
 
     def describe(self):
         return {"law": "TorqueWave", "amplitude": vars(self.amplitude),

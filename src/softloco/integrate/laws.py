@@ -39,6 +39,7 @@ from softloco.validation import as_float_array, as_number, as_rigid_transform
 LAW_HARMONIC = 0
 LAW_SPLINE = 1
 LAW_PYTHON = 2
+LAW_HARMONIC_LINEAR = 3
 
 TORQUE_CONSTANT = 0
 TORQUE_SPRING = 1
@@ -68,6 +69,8 @@ class Harmonic(TimeLaw):
     motion in with zero position, velocity and acceleration at ``t = 0``; ``ramp = 0`` means no
     ramp (s = 1). The ramp multiplies the position, not the acceleration: a ramped acceleration
     (the paper's printed choice) leaves a mean stroke offset (docs/physics.md#stroke-ramp).
+    With ``ramp_shape="linear"`` the ramp is ``s(u) = u`` instead (PyElastica's muscle torques;
+    continuous, its derivative jumps at ``t = 0`` and ``t = ramp``: meant for torque profiles).
 
     Parameters
     ----------
@@ -76,6 +79,7 @@ class Harmonic(TimeLaw):
     phase : float           rad.
     offset : float          rad or m, not ramped (start the joint at ``offset``).
     ramp : float            duration of the ramp, s (>= 0).
+    ramp_shape : str        ``"quintic"`` (default) or ``"linear"``.
     """
 
     amplitude: float
@@ -83,15 +87,20 @@ class Harmonic(TimeLaw):
     phase: float = 0.0
     offset: float = 0.0
     ramp: float = 0.0
+    ramp_shape: str = "quintic"
 
     def __post_init__(self):
         for name in ("amplitude", "frequency", "phase", "offset"):
             object.__setattr__(self, name, _finite(getattr(self, name), name))
         object.__setattr__(self, "ramp", _finite(self.ramp, "ramp", positive=True))
+        if self.ramp_shape not in ("quintic", "linear"):
+            raise field_error(ModelError, "ramp_shape", self.ramp_shape,
+                              "must be 'quintic' or 'linear'")
 
     def _params(self):
-        return LAW_HARMONIC, (self.amplitude, 2.0 * math.pi * self.frequency, self.phase,
-                              self.offset, self.ramp)
+        kind = LAW_HARMONIC if self.ramp_shape == "quintic" else LAW_HARMONIC_LINEAR
+        return kind, (self.amplitude, 2.0 * math.pi * self.frequency, self.phase, self.offset,
+                      self.ramp)
 
 
 def Constant(value):
@@ -819,10 +828,21 @@ def _smoothstep(t, duration):
     return s, ds, dds
 
 
+@numba.njit(cache=True, inline="always")
+def _linear_ramp(t, duration):
+    """s, ds/dt, d2s/dt2 of the linear ramp u = t / duration clipped to [0, 1]."""
+    if duration <= 0.0 or t >= duration:
+        return 1.0, 0.0, 0.0
+    if t <= 0.0:
+        return 0.0, 0.0, 0.0
+    return t / duration, 1.0 / duration, 0.0
+
+
 @numba.njit(cache=True)
-def _harmonic(param, t):
+def _harmonic(param, t, linear=False):
+    """r, r_dot, r_ddot of a :class:`Harmonic` (its ramp linear if ``linear``)."""
     amplitude, omega, phase, offset, ramp = param[0], param[1], param[2], param[3], param[4]
-    s, ds, dds = _smoothstep(t, ramp)
+    s, ds, dds = _linear_ramp(t, ramp) if linear else _smoothstep(t, ramp)
     c = amplitude * math.cos(omega * t + phase)
     sn = amplitude * math.sin(omega * t + phase)
     return (offset + s * c, ds * c - s * omega * sn,
@@ -855,8 +875,8 @@ def time_law_values(table, python_values, t, out):
     """
     for k in range(table.law_kind.shape[0]):
         kind, param = table.law_kind[k], table.law_param[k]
-        if kind == LAW_HARMONIC:
-            out[k, 0], out[k, 1], out[k, 2] = _harmonic(param, t)
+        if kind == LAW_HARMONIC or kind == LAW_HARMONIC_LINEAR:
+            out[k, 0], out[k, 1], out[k, 2] = _harmonic(param, t, kind == LAW_HARMONIC_LINEAR)
         elif kind == LAW_SPLINE:
             out[k, 0], out[k, 1], out[k, 2] = _spline(param, table.spline_start,
                                                       table.spline_coef, t)

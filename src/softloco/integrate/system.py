@@ -213,10 +213,12 @@ def joint_inputs(system, t, base_pose, base_twist, q, dq, z, z_rate):
     values = np.empty((laws.law_kind.shape[0], 3))
     time_law_values(laws, python_values, t, values)
     _with_motion_control(laws.motion_control, laws, values, t, base_pose, base_twist, z, z_rate)
-    q_eff, dq_eff = q.copy(), dq.copy()
-    ddq_imposed = np.empty(system.nv)
+    nq, nv = q.shape[0], system.nv
+    work = np.empty(nq + 3 * nv)        # one allocation for the four outputs
+    q_eff, dq_eff = work[:nq], work[nq:nq + nv]
+    ddq_imposed, tau = work[nq + nv:nq + 2 * nv], work[nq + 2 * nv:]
+    q_eff[:], dq_eff[:], tau[:] = q, dq, 0.0
     apply_motions(laws, values, q_eff, dq_eff, ddq_imposed)
-    tau = np.zeros(system.nv)
     torque_law_values(laws, values, q_eff, dq_eff, z, tau, z_rate)
     return q_eff, dq_eff, ddq_imposed, tau
 
@@ -254,7 +256,17 @@ def _loads(system, t, base_pose, base_twist, q, dq, tau):
         _add_into(wrench, python_wrench)
         _add_into(added, python_added)
         _add_into(modal, python_modal)
-    return wrench, added, modal
+    return wrench, added if _nonzero(added) else added[:0], modal
+
+
+@numba.njit(cache=True, inline="always")
+def _nonzero(array):
+    """True if any entry of ``array`` is not zero (the dynamics skip an empty added inertia:
+    about 5 us per evaluation for 20 bodies)."""
+    for value in array.ravel():
+        if value != 0.0:
+            return True
+    return False
 
 
 def _with_base_control(control, base_pose, base_twist, z, z_rate, wrench, tau, nb):
