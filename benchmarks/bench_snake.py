@@ -32,11 +32,20 @@ import io
 import re
 import time
 
+import numba
 import numpy as np
 
+from softloco.dynamics.kinematics import center_of_mass, spatial_momentum
+from softloco.integrate.laws import compile_laws
+from softloco.integrate.runner import run_system
+from softloco.integrate.system import Q_START, derivative, state_size
 from softloco.io.modelfile import loads_model_file
+from softloco.loads.points import compile_point_loads
 from softloco.scenarios import continuum_snake as snake
 from softloco.scenarios.files import scenario_file
+from softloco.spatial.action import compose_into
+from softloco.spatial.lie import exp_se3
+from softloco.state import State
 
 LENGTH, RADIUS, DENSITY, YOUNG = 1.0, 0.025, 1000.0, 1e7
 GRAVITY, PERIOD, FROUDE = -9.80665, 2.0, 0.1
@@ -111,6 +120,65 @@ def softloco_snake(times, segments=50, gauss_points=1, slip_velocity=None, **set
     position, velocity = snake.com_series(spec.model, trajectory)
     return (position, velocity, trajectory.statistics.wall_time, trajectory.statistics.steps,
             trajectory.status)
+
+
+@numba.njit
+def _half_drift(system, anchor, y, h, pose):
+    """Advance the base pose ``anchor`` (4, 4) by ``exp(h eta_0)`` and q by ``h dq``."""
+    nq, nv = system.nq, system.nv
+    compose_into(anchor, exp_se3(h * y[6:12]), pose)
+    anchor[:] = pose
+    y[Q_START:Q_START + nq] += h * y[Q_START + nq:Q_START + nq + nv]
+
+
+@numba.njit
+def _position_verlet(system, anchor, y, h, steps_per_sample, poses, states):
+    """PyElastica's PositionVerlet on softloco's right-hand side, one evaluation per step:
+    half drift, kick with the accelerations there (at the velocities of the step's start), half
+    drift. The base pose is ``anchor`` (advanced on SE(3)), the chart coordinates of ``y``
+    stay zero. Writes the samples' base poses (ns, 4, 4) and states (ns, n)."""
+    nq, nv = system.nq, system.nv
+    rate = np.empty(y.shape[0])
+    pose = np.empty((4, 4))
+    t = 0.0
+    poses[0], states[0] = anchor, y
+    for sample in range(1, poses.shape[0]):
+        for _ in range(steps_per_sample):
+            _half_drift(system, anchor, y, 0.5 * h, pose)
+            derivative(system, t + 0.5 * h, anchor, y, rate)
+            y[6:12] += h * rate[6:12]
+            y[Q_START + nq:Q_START + nq + nv] += h * rate[Q_START + nq:Q_START + nq + nv]
+            _half_drift(system, anchor, y, 0.5 * h, pose)
+            t += h
+        poses[sample], states[sample] = anchor, y
+
+
+def verlet_snake(times, segments=20, steps_per_sample=24):
+    """Prototype, not a method of ``simulate``: the shipped model with ``segments`` integrated
+    by :func:`_position_verlet` at ``steps_per_sample`` steps per sample of the evenly spaced
+    ``times`` (24 at 60 Hz: 6.94e-4 s, within the leapfrog's bound 2 / omega_max = 7.8e-4 s of
+    the stiffest bending mode at 20 segments, where RK4's is 1.1e-3 s for four evaluations).
+    Returns ``(com positions, com velocities, wall time (s), steps)``."""
+    spec = snake.snake_file(segments, 1)
+    model, state = spec.model, spec.initial_state
+    compiled = compile_laws(model, spec.motions, spec.torques)
+    point_loads, python_loads, _ = compile_point_loads(model, spec.loads)
+    system = run_system(model, compiled, point_loads, bool(python_loads), False)
+    nq, nv = model.nq, model.nv
+    y = np.zeros(state_size(system))
+    y[6:12], y[Q_START:Q_START + nq], y[Q_START + nq:Q_START + nq + nv] = (
+        state.base_twist, state.q, state.dq)
+    anchor = np.array(state.base_pose)
+    poses, states = np.empty((len(times), 4, 4)), np.empty((len(times), y.size))
+    start = time.perf_counter()
+    _position_verlet(system, anchor, y, (times[1] - times[0]) / steps_per_sample,
+                     steps_per_sample, poses, states)
+    wall = time.perf_counter() - start
+    samples = [State(p, x[6:12], x[Q_START:Q_START + nq], x[Q_START + nq:Q_START + nq + nv])
+               for p, x in zip(poses, states, strict=True)]
+    position = np.array([center_of_mass(model, sample) for sample in samples])
+    velocity = np.array([spatial_momentum(model, sample)[:3] for sample in samples])
+    return position, velocity / model.total_mass, wall, (len(times) - 1) * steps_per_sample
 
 
 #: the window of the comparison when a run does not last (PyElastica's diverge): whole periods
@@ -206,10 +274,12 @@ def full():
 
 
 def speed(rounds, final_time=FINAL_TIME):
-    """The speed pair (:data:`SPEED_PAIR`) run alternately ``rounds`` times over
-    ``final_time`` (s): each round's mean forward velocities, wall times and their ratio, then
-    the median ratio (the machine's load changes between rounds, less within one)."""
+    """The speed pair (:data:`SPEED_PAIR`) and the position-Verlet prototype
+    (:func:`verlet_snake`) run alternately ``rounds`` times over ``final_time`` (s): each
+    round's mean forward velocities, wall times and their ratios, then the median ratios (the
+    machine's load changes between rounds, less within one)."""
     (n_elem, dt, damping), (segments, gauss, slip, step) = SPEED_PAIR
+    dt_verlet = 1.0 / (60.0 * 24)
     ratios = []
     for k in range(rounds):
         run_times, com, velocity, wall, steps = pyelastica_snake(n_elem, dt, final_time, damping)
@@ -222,10 +292,18 @@ def speed(rounds, final_time=FINAL_TIME):
         ours = _row("softloco", f"{segments} segm., {gauss} pt, v_eps {slip:g}, dt {step:g}",
                     run_times, position, velocity, wall, steps,
                     "" if status == "completed" else f"  {status}")
-        ratios.append(theirs[2] / ours[2])
-        print(f"  round {k + 1}: wall-time ratio {ratios[-1]:.1f}", flush=True)
-    print(f"speed at equal accuracy: median wall-time ratio {np.median(ratios):.1f} over "
-          f"{rounds} rounds (min {min(ratios):.1f}, max {max(ratios):.1f})")
+        if k == 0:
+            verlet_snake(run_times[:3], segments)
+        position, velocity, wall, steps = verlet_snake(run_times, segments)
+        prototype = _row("prototype", f"{segments} segm., position Verlet, dt {dt_verlet:g}",
+                         run_times, position, velocity, wall, steps)
+        ratios.append((theirs[2] / ours[2], theirs[2] / prototype[2]))
+        print(f"  round {k + 1}: wall-time ratio {ratios[-1][0]:.1f} (RK4), "
+              f"{ratios[-1][1]:.1f} (position Verlet prototype)", flush=True)
+    for name, column in (("RK4", 0), ("position Verlet prototype", 1)):
+        values = [r[column] for r in ratios]
+        print(f"speed at equal accuracy, {name}: median wall-time ratio {np.median(values):.1f} "
+              f"over {rounds} rounds (min {min(values):.1f}, max {max(values):.1f})")
 
 
 def main():
