@@ -156,8 +156,9 @@ def _position_verlet(system, anchor, y, h, steps_per_sample, poses, states):
 def verlet_snake(times, segments=20, steps_per_sample=24):
     """Prototype, not a method of ``simulate``: the shipped model with ``segments`` integrated
     by :func:`_position_verlet` at ``steps_per_sample`` steps per sample of the evenly spaced
-    ``times`` (24 at 60 Hz: 6.94e-4 s, within the leapfrog's bound 2 / omega_max = 7.8e-4 s of
-    the stiffest bending mode at 20 segments, where RK4's is 1.1e-3 s for four evaluations).
+    ``times`` (24 at PyElastica's samples, 0.0166 s apart: 6.92e-4 s, within the leapfrog's
+    bound 2 / omega_max = 7.8e-4 s of the stiffest bending mode at 20 segments, where RK4's is
+    1.1e-3 s for four evaluations).
     Returns ``(com positions, com velocities, wall time (s), steps)``."""
     spec = snake.snake_file(segments, 1)
     model, state = spec.model, spec.initial_state
@@ -218,8 +219,8 @@ def _row(code, case, times, position, velocity, wall, steps, status=""):
 
 
 def quick():
-    """Both codes over 0.5 s (the ramp): the centre of mass's travel and the wall times
-    (compilation included on a first run of softloco)."""
+    """Both codes and the position-Verlet prototype over 0.5 s (the ramp): the centre of
+    mass's travel and the wall times (compilation included on a first run of softloco)."""
     duration, dt = 0.5, 1e-4
     times, com, _, wall_e, steps = pyelastica_snake(dt=dt, final_time=duration)
     position, _, wall_s, steps_s, status = softloco_snake(times)
@@ -229,6 +230,9 @@ def quick():
     print(f"  softloco (the file's)  {position[-1, 0] - position[0, 0]:+.6e} "
           f"{position[-1, 2] - position[0, 2]:+.6e}  wall {wall_s:.2f} s, {steps_s} steps, "
           f"{status}")
+    position, _, wall_v, steps_v = verlet_snake(times)
+    print(f"  position Verlet (20 s.) {position[-1, 0] - position[0, 0]:+.6e} "
+          f"{position[-1, 2] - position[0, 2]:+.6e}  wall {wall_v:.2f} s, {steps_v} steps")
 
 
 #: PyElastica's runs: (elements, time step s, damper 1/s): the example's damper (2e-3 1/s),
@@ -279,7 +283,6 @@ def speed(rounds, final_time=FINAL_TIME):
     round's mean forward velocities, wall times and their ratios, then the median ratios (the
     machine's load changes between rounds, less within one)."""
     (n_elem, dt, damping), (segments, gauss, slip, step) = SPEED_PAIR
-    dt_verlet = 1.0 / (60.0 * 24)
     ratios = []
     for k in range(rounds):
         run_times, com, velocity, wall, steps = pyelastica_snake(n_elem, dt, final_time, damping)
@@ -295,7 +298,8 @@ def speed(rounds, final_time=FINAL_TIME):
         if k == 0:
             verlet_snake(run_times[:3], segments)
         position, velocity, wall, steps = verlet_snake(run_times, segments)
-        prototype = _row("prototype", f"{segments} segm., position Verlet, dt {dt_verlet:g}",
+        dt_verlet = (run_times[1] - run_times[0]) / 24
+        prototype = _row("prototype", f"{segments} segm., position Verlet, dt {dt_verlet:.3g}",
                          run_times, position, velocity, wall, steps)
         ratios.append((theirs[2] / ours[2], theirs[2] / prototype[2]))
         print(f"  round {k + 1}: wall-time ratio {ratios[-1][0]:.1f} (RK4), "
