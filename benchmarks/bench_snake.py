@@ -10,7 +10,7 @@ friction), MuscleTorques (beta spline 17.4, 48.5, 5.4, 14.7 N m, wavelength 0.97
 lifts off the ground and PyElastica's state becomes NaN within 8 to 14 s at every step tried;
 a damper 25 times stronger (0.05 1/s, a drag of 0.2 % of the friction) keeps it down, and
 those runs are the reference. softloco runs the shipped
-``continuum-snake.toml`` (a planar Kirchhoff beam with the penalty ground contact, Radau).
+``continuum-snake.toml`` (a planar Kirchhoff beam with the penalty ground contact, RK4).
 
 Printed: for each run the mean forward and lateral velocities as PyElastica's post-processing
 computes them (``softloco.scenarios.continuum_snake.projected_velocity``), the wall time and
@@ -23,6 +23,7 @@ Usage::
 
     python benchmarks/bench_snake.py            # full (about 15 minutes on a loaded machine)
     python benchmarks/bench_snake.py --quick    # smoke run (CI): both codes over 0.5 s
+    python benchmarks/bench_snake.py --speed 3  # the speed pair only, alternately, 3 rounds
 """
 
 import argparse
@@ -31,11 +32,20 @@ import io
 import re
 import time
 
+import numba
 import numpy as np
 
+from softloco.dynamics.kinematics import center_of_mass, spatial_momentum
+from softloco.integrate.laws import compile_laws
+from softloco.integrate.runner import run_system
+from softloco.integrate.system import Q_START, derivative, state_size
 from softloco.io.modelfile import loads_model_file
+from softloco.loads.points import compile_point_loads
 from softloco.scenarios import continuum_snake as snake
 from softloco.scenarios.files import scenario_file
+from softloco.spatial.action import compose_into
+from softloco.spatial.lie import exp_se3
+from softloco.state import State
 
 LENGTH, RADIUS, DENSITY, YOUNG = 1.0, 0.025, 1000.0, 1e7
 GRAVITY, PERIOD, FROUDE = -9.80665, 2.0, 0.1
@@ -112,6 +122,66 @@ def softloco_snake(times, segments=50, gauss_points=1, slip_velocity=None, **set
             trajectory.status)
 
 
+@numba.njit
+def _half_drift(system, anchor, y, h, pose):
+    """Advance the base pose ``anchor`` (4, 4) by ``exp(h eta_0)`` and q by ``h dq``."""
+    nq, nv = system.nq, system.nv
+    compose_into(anchor, exp_se3(h * y[6:12]), pose)
+    anchor[:] = pose
+    y[Q_START:Q_START + nq] += h * y[Q_START + nq:Q_START + nq + nv]
+
+
+@numba.njit
+def _position_verlet(system, anchor, y, h, steps_per_sample, poses, states):
+    """PyElastica's PositionVerlet on softloco's right-hand side, one evaluation per step:
+    half drift, kick with the accelerations there (at the velocities of the step's start), half
+    drift. The base pose is ``anchor`` (advanced on SE(3)), the chart coordinates of ``y``
+    stay zero. Writes the samples' base poses (ns, 4, 4) and states (ns, n)."""
+    nq, nv = system.nq, system.nv
+    rate = np.empty(y.shape[0])
+    pose = np.empty((4, 4))
+    t = 0.0
+    poses[0], states[0] = anchor, y
+    for sample in range(1, poses.shape[0]):
+        for _ in range(steps_per_sample):
+            _half_drift(system, anchor, y, 0.5 * h, pose)
+            derivative(system, t + 0.5 * h, anchor, y, rate)
+            y[6:12] += h * rate[6:12]
+            y[Q_START + nq:Q_START + nq + nv] += h * rate[Q_START + nq:Q_START + nq + nv]
+            _half_drift(system, anchor, y, 0.5 * h, pose)
+            t += h
+        poses[sample], states[sample] = anchor, y
+
+
+def verlet_snake(times, segments=20, steps_per_sample=24):
+    """Prototype, not a method of ``simulate``: the shipped model with ``segments`` integrated
+    by :func:`_position_verlet` at ``steps_per_sample`` steps per sample of the evenly spaced
+    ``times`` (24 at PyElastica's samples, 0.0166 s apart: 6.92e-4 s, within the leapfrog's
+    bound 2 / omega_max = 7.8e-4 s of the stiffest bending mode at 20 segments, where RK4's is
+    1.1e-3 s for four evaluations).
+    Returns ``(com positions, com velocities, wall time (s), steps)``."""
+    spec = snake.snake_file(segments, 1)
+    model, state = spec.model, spec.initial_state
+    compiled = compile_laws(model, spec.motions, spec.torques)
+    point_loads, python_loads, _ = compile_point_loads(model, spec.loads)
+    system = run_system(model, compiled, point_loads, bool(python_loads), False)
+    nq, nv = model.nq, model.nv
+    y = np.zeros(state_size(system))
+    y[6:12], y[Q_START:Q_START + nq], y[Q_START + nq:Q_START + nq + nv] = (
+        state.base_twist, state.q, state.dq)
+    anchor = np.array(state.base_pose)
+    poses, states = np.empty((len(times), 4, 4)), np.empty((len(times), y.size))
+    start = time.perf_counter()
+    _position_verlet(system, anchor, y, (times[1] - times[0]) / steps_per_sample,
+                     steps_per_sample, poses, states)
+    wall = time.perf_counter() - start
+    samples = [State(p, x[6:12], x[Q_START:Q_START + nq], x[Q_START + nq:Q_START + nq + nv])
+               for p, x in zip(poses, states, strict=True)]
+    position = np.array([center_of_mass(model, sample) for sample in samples])
+    velocity = np.array([spatial_momentum(model, sample)[:3] for sample in samples])
+    return position, velocity / model.total_mass, wall, (len(times) - 1) * steps_per_sample
+
+
 #: the window of the comparison when a run does not last (PyElastica's diverge): whole periods
 #: after the ramp and the start of the gait
 WINDOW = (2.0 * PERIOD, 5.0 * PERIOD)
@@ -149,8 +219,8 @@ def _row(code, case, times, position, velocity, wall, steps, status=""):
 
 
 def quick():
-    """Both codes over 0.5 s (the ramp): the centre of mass's travel and the wall times
-    (compilation included on a first run of softloco)."""
+    """Both codes and the position-Verlet prototype over 0.5 s (the ramp): the centre of
+    mass's travel and the wall times (compilation included on a first run of softloco)."""
     duration, dt = 0.5, 1e-4
     times, com, _, wall_e, steps = pyelastica_snake(dt=dt, final_time=duration)
     position, _, wall_s, steps_s, status = softloco_snake(times)
@@ -160,6 +230,9 @@ def quick():
     print(f"  softloco (the file's)  {position[-1, 0] - position[0, 0]:+.6e} "
           f"{position[-1, 2] - position[0, 2]:+.6e}  wall {wall_s:.2f} s, {steps_s} steps, "
           f"{status}")
+    position, _, wall_v, steps_v = verlet_snake(times)
+    print(f"  position Verlet (20 s.) {position[-1, 0] - position[0, 0]:+.6e} "
+          f"{position[-1, 2] - position[0, 2]:+.6e}  wall {wall_v:.2f} s, {steps_v} steps")
 
 
 #: PyElastica's runs: (elements, time step s, damper 1/s): the example's damper (2e-3 1/s),
@@ -167,9 +240,13 @@ def quick():
 PYELASTICA_CASES = ((50, 1e-4, 2e-3), (50, 5e-5, 2e-3), (50, 1e-4, 0.05), (50, 5e-5, 0.05),
                     (50, 2.5e-5, 0.05), (100, 2.5e-5, 0.05))
 #: softloco's runs: (segments, contact points per segment, v_eps m/s, RK4 step s)
-SOFTLOCO_CASES = ((10, 1, 1e-2, 5e-4), (20, 1, 1e-2, 5e-4), (20, 1, 3e-3, 5e-4),
-                  (20, 1, 1e-3, 2.5e-4), (20, 3, 1e-2, 5e-4), (50, 1, 1e-2, 2.5e-4),
-                  (50, 1, 1e-3, 1e-4))
+SOFTLOCO_CASES = ((10, 1, 1e-2, 5e-4), (20, 1, 1e-2, 5e-4), (20, 1, 1e-2, 1e-3),
+                  (20, 1, 1e-2, 1.1e-3), (20, 1, 3e-3, 5e-4), (20, 1, 1e-3, 2.5e-4),
+                  (20, 3, 1e-2, 5e-4), (50, 1, 1e-2, 2.5e-4), (50, 1, 1e-3, 1e-4))
+#: the pair compared for speed at equal accuracy (about 1.5 % from each code's converged value):
+#: PyElastica's example (50 elements, its step 1e-4 s) and softloco's 20 segments at RK4's
+#: largest stable step (1e-3 s; 1.1e-3 s is past the stiffest bending mode's bound)
+SPEED_PAIR = ((50, 1e-4, 0.05), (20, 1, 1e-2, 1e-3))
 
 
 def full():
@@ -193,17 +270,58 @@ def full():
             position, velocity, wall, steps, "" if status == "completed" else f"  {status}")
     for reference in PYELASTICA_CASES[2:]:
         theirs = pyelastica[reference]
-        for key in ((20, 1, 1e-2, 5e-4), (50, 1, 1e-2, 2.5e-4)):
+        for key in (SPEED_PAIR[1], (50, 1, 1e-2, 2.5e-4)):
             mine = ours[key]
             print(f"softloco {key[0]} segm. against PyElastica {reference[0]} elem., dt "
                   f"{reference[1]:g}, damper {reference[2]:g}: mean forward velocity "
                   f"{mine[0] / theirs[0] - 1.0:+.4f}, wall-time ratio {theirs[2] / mine[2]:.1f}")
 
 
+def speed(rounds, final_time=FINAL_TIME):
+    """The speed pair (:data:`SPEED_PAIR`) and the position-Verlet prototype
+    (:func:`verlet_snake`) run alternately ``rounds`` times over ``final_time`` (s): each
+    round's mean forward velocities, wall times and their ratios, then the median ratios (the
+    machine's load changes between rounds, less within one)."""
+    (n_elem, dt, damping), (segments, gauss, slip, step) = SPEED_PAIR
+    ratios = []
+    for k in range(rounds):
+        run_times, com, velocity, wall, steps = pyelastica_snake(n_elem, dt, final_time, damping)
+        theirs = _row("PyElastica", f"{n_elem} elem., dt {dt:g} s, damper {damping:g}", run_times,
+                      com, velocity, wall, steps)
+        if k == 0:
+            softloco_snake(run_times[:31], segments, gauss, slip, method="rk4", dt=step)
+        position, velocity, wall, steps, status = softloco_snake(
+            run_times, segments, gauss, slip, method="rk4", dt=step)
+        ours = _row("softloco", f"{segments} segm., {gauss} pt, v_eps {slip:g}, dt {step:g}",
+                    run_times, position, velocity, wall, steps,
+                    "" if status == "completed" else f"  {status}")
+        if k == 0:
+            verlet_snake(run_times[:3], segments)
+        position, velocity, wall, steps = verlet_snake(run_times, segments)
+        dt_verlet = (run_times[1] - run_times[0]) / 24
+        prototype = _row("prototype", f"{segments} segm., position Verlet, dt {dt_verlet:.3g}",
+                         run_times, position, velocity, wall, steps)
+        ratios.append((theirs[2] / ours[2], theirs[2] / prototype[2]))
+        print(f"  round {k + 1}: wall-time ratio {ratios[-1][0]:.1f} (RK4), "
+              f"{ratios[-1][1]:.1f} (position Verlet prototype)", flush=True)
+    for name, column in (("RK4", 0), ("position Verlet prototype", 1)):
+        values = [r[column] for r in ratios]
+        print(f"speed at equal accuracy, {name}: median wall-time ratio {np.median(values):.1f} "
+              f"over {rounds} rounds (min {min(values):.1f}, max {max(values):.1f})")
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="smoke run (CI)")
-    (quick if parser.parse_args().quick else full)()
+    parser.add_argument("--speed", type=int, metavar="ROUNDS",
+                        help="only the speed pair, alternately, ROUNDS times")
+    args = parser.parse_args()
+    if args.quick:
+        quick()
+    elif args.speed:
+        speed(args.speed)
+    else:
+        full()
 
 
 if __name__ == "__main__":
