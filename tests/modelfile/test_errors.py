@@ -148,6 +148,41 @@ CASES = {
                      ["format = 'softloco-model 2'", "must be one of ['softloco-model 1']"]),
 }
 
+#: a motion controller of the torso's altitude through the arm's Harmonic, before the arm's law
+CONTROLLER = ('torso = { kind = "WingbeatControl", kp = [0, 0, 1.0, 0, 0, 0], kd = 0.1, '
+              'joints = { arm = [[0, 0, 1, 0, 0, 0], [0, 0, 0, 0.5, 0, 0]] } }\n')
+
+
+def _controller_mistake(old, new, fragments):
+    """A case of :data:`CASES`: the controller, with ``old`` replaced by ``new``, added to
+    [motions]."""
+    assert old in CONTROLLER, old
+    return "[motions]\n", "[motions]\n" + CONTROLLER.replace(old, new, 1), fragments
+
+
+CASES |= {f"controller: {name}": _controller_mistake(*case) for name, case in {
+    "gain that is not a number": ("kp = [0, 0, 1.0, 0, 0, 0]", 'kp = "high"',
+                                  ["[motions] torso", "kp = 'high'", "must be a number"]),
+    "joint that does not exist": ("joints = { arm", "joints = { arn",
+                                  ["[motions] torso", "joints = 'arn'", "did you mean 'arm'"]),
+    "joint without a Harmonic": ("joints = { arm", 'joints = { "tail.strain[0]"',
+                                 ["[motions] torso", "joints = 'tail.strain[0]'",
+                                  "imposed by a Harmonic of its own"]),
+    "weights of the wrong shape": ("[0, 0, 0, 0.5, 0, 0]] }", "[0, 0, 0, 0.5, 0]] }",
+                                   ["[motions] torso", "joints['arm']", "shape (2, 6)"]),
+    "negative bandwidth": ("kd = 0.1,", "kd = 0.1, bandwidth = -1.0,",
+                           ["[motions] torso", "bandwidth = -1.0", "> 0", "line 33"]),
+    "bad law in the target": ("kd = 0.1,", 'kd = 0.1, target_position = [0, 0, { kind = '
+                              '"Harmonik" }],', ["[motions] torso.target_position[2].kind",
+                                                 "did you mean 'Harmonic'"]),
+    "not a rotation in the target": ("kd = 0.1,", "kd = 0.1, target_pose = { rotation = "
+                                     "[[1, 0, 0], [0, 2, 0], [0, 0, 1]] },",
+                                     ["[motions] torso.target_pose.rotation",
+                                      "must be a rotation matrix"]),
+    "on a body that is not the base": ("torso = { kind", "tail = { kind",
+                                       ["[motions] tail", "motions = 'tail'"]),
+}.items()}
+
 
 @pytest.mark.parametrize("case", sorted(CASES))
 def test_each_mistake_names_file_table_key_and_value(case):

@@ -19,11 +19,13 @@ import numpy as np
 
 from softloco.bodies.beam import Beam
 from softloco.errors import ModelError, SoftlocoError
-from softloco.integrate.laws import compile_laws
+from softloco.integrate.laws import MotionController, compile_laws
 from softloco.integrate.runner import simulate
 from softloco.io.schema import (
     KEY_FAMILIES,
+    LAW_MAPPINGS,
     NAMED,
+    POSE_PARAMETERS,
     TABLES,
     TYPES,
     Key,
@@ -345,9 +347,12 @@ class Reader:
                 raise self.error(table, key, value,
                                  f"no [flows.{value}] table{_suggestion(value, self.flows)}")
             return self.flows[value]
-        if not isinstance(value, dict):
+        if enclosing == "law" and isinstance(value, list):   # laws among numbers (a target)
+            return [self.construct(item, "law", table, f"{key}[{k}]")
+                    if isinstance(item, dict) else item for k, item in enumerate(value)]
+        if not isinstance(value, dict) or (enclosing == "law" and parameter in LAW_MAPPINGS):
             return value
-        if parameter == "frame":
+        if parameter in POSE_PARAMETERS:
             return self.placement(value, table, key)
         if enclosing == "law":      # a law inside a law (a PD's target), or a beam law's envelope
             nested = "envelope" if parameter == "amplitude" else "law"
@@ -497,7 +502,8 @@ class Reader:
         """{key: law or [laws]} of [motions] or [torques]. Each key is checked by the laws'
         own compilation (:func:`~softloco.integrate.laws.compile_laws`: joints by name or
         ``joint[k]``, beams for whole-beam laws, the base body for base controllers), its
-        error located at the key."""
+        error located at the key; a motion controller (keyed by the base body), which
+        modulates the laws of other keys, is checked with all of them, after them."""
         self.table(value, "", table, keys=_any_keys(value))
         out = {}
         for key, item in value.items():
@@ -505,7 +511,12 @@ class Reader:
                 out[key] = [self.law(law, table, f"{key}[{k}]") for k, law in enumerate(item)]
             else:
                 out[key] = self.law(item, table, key)
-            self.call(table, key, compile_laws, model, **{table: {key: out[key]}})
+        controllers = [key for key, law in out.items() if isinstance(law, MotionController)]
+        for key in out:
+            if key not in controllers:
+                self.call(table, key, compile_laws, model, **{table: {key: out[key]}})
+        for key in controllers:
+            self.call(table, key, compile_laws, model, **{table: out})
         return out
 
     def law(self, value, table, key):

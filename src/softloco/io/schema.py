@@ -28,6 +28,7 @@ from softloco.bodies import (
 from softloco.bodies.beam import Beam
 from softloco.integrate import beam_laws as _beam_laws
 from softloco.integrate import laws as _laws
+from softloco.integrate import wingbeat as _wingbeat
 from softloco.integrate.beam_laws import BSplineEnvelope, PolynomialEnvelope, TabulatedEnvelope
 from softloco.loads.flows import AmbientFlow
 from softloco.loads.points import PointLoad
@@ -200,11 +201,19 @@ def _subclasses(module, base):
 
 
 def law_classes():
-    """The law classes of :mod:`softloco.integrate.laws` (time laws and torque laws) and the
-    whole-beam laws of :mod:`softloco.integrate.beam_laws`, looked up when a file is read, so
-    that laws added there need no change here."""
+    """The law classes of :mod:`softloco.integrate.laws` (time laws and torque laws), the
+    whole-beam laws of :mod:`softloco.integrate.beam_laws` and the motion controllers of
+    :mod:`softloco.integrate.wingbeat`, looked up when a file is read, so that laws added there
+    need no change here."""
     return (_subclasses(_laws, _laws.TimeLaw) + _subclasses(_laws, _laws.TorqueLaw)
-            + _subclasses(_beam_laws, _laws.BeamLaw))
+            + _subclasses(_beam_laws, _laws.BeamLaw)
+            + _subclasses(_wingbeat, _laws.MotionController))
+
+
+#: parameters of laws whose table is a mapping {joint key: weights}, passed as it is
+LAW_MAPPINGS = ("joints",)
+#: parameters given as a placement table {translation, rpy or rotation} (or a (4, 4) matrix)
+POSE_PARAMETERS = ("frame", "target_pose")
 
 
 #: family -> the classes (or functions) a ``kind`` may name; the laws are :func:`law_classes`

@@ -1,5 +1,6 @@
-"""The model files shipped with softloco: the paper's two applications and the swimming eel as
-data (``mav-hovering.toml``, ``dead-fish-kvs.toml``, ``eel-swimming.toml``, next to this
+"""The model files shipped with softloco: the paper's two applications, the MAV under its hover
+controller and the swimming eel as data (``mav-hovering.toml``,
+``mav-hovering-controlled.toml``, ``dead-fish-kvs.toml``, ``eel-swimming.toml``, next to this
 module)."""
 
 from importlib import resources
@@ -15,8 +16,8 @@ def shipped_files():
 
 
 def scenario_file(name):
-    """The path of the shipped model file ``name`` ('mav-hovering', 'dead-fish-kvs' or
-    'eel-swimming')."""
+    """The path of the shipped model file ``name`` ('mav-hovering',
+    'mav-hovering-controlled', 'dead-fish-kvs', 'eel-swimming', ...)."""
     files = shipped_files()
     if name not in files:
         raise field_error(ModelError, "model file", name, f"must be one of {sorted(files)}")
