@@ -157,22 +157,29 @@ def bench_mav(cycles, rtol):
 
 def bench_controlled_mav(cycles, rtol):
     """The hover controller's MAV (softloco.scenarios.mav_control), 10 cycles. Target: under
-    0.5 s in all."""
+    0.5 s in all. The same variant flown open loop beside it: the controller's share of the
+    cost (steps, evaluations, wall time)."""
     control = HoverControl()
     mav_hovering.run("controlled", duration=0.002, control=control)          # compile
+    mav_hovering.run("controlled", duration=0.002)
     run, wall = _timed(mav_hovering.run, parameters="controlled", cycles=cycles, rtol=rtol,
                        atol=1e-3 * rtol, control=control)
+    free, free_wall = _timed(mav_hovering.run, parameters="controlled", cycles=cycles,
+                             rtol=rtol, atol=1e-3 * rtol)
     reference = mav_hovering.run("controlled", cycles=cycles, rtol=1e-10, atol=1e-13,
                                  control=control)
     error = max(_deviation(run.trajectory.base_pose[:, :3, 3],
                            reference.trajectory.base_pose[:, :3, 3]),
                 _deviation(run.twist, reference.twist))
-    s = run.trajectory.statistics
+    s, f = run.trajectory.statistics, free.trajectory.statistics
     print(f"controlled MAV (hover controller), {cycles:g} cycles, DOPRI5 rtol {rtol:g}:")
-    print(f"  wall {wall:.2f} s ({s.steps} steps, {s.rhs_evaluations} evaluations, "
-          f"{1e6 * wall / max(s.rhs_evaluations, 1):.0f} us per evaluation); target < 0.5 s for "
-          f"10 cycles: {'met' if wall * 10 / cycles < 0.5 else 'NOT met'} (ratio "
-          f"{wall * 10 / cycles / 0.5:.2f})")
+    print(f"  wall {wall:.2f} s ({s.steps} steps, {s.rejected} rejected, {s.rhs_evaluations} "
+          f"evaluations, {1e6 * wall / max(s.rhs_evaluations, 1):.0f} us per evaluation); "
+          f"target < 0.5 s for 10 cycles: {'met' if wall * 10 / cycles < 0.5 else 'NOT met'} "
+          f"(ratio {wall * 10 / cycles / 0.5:.2f})")
+    print(f"  the same variant open loop: wall {free_wall:.2f} s ({f.steps} steps, {f.rejected} "
+          f"rejected, {f.rhs_evaluations} evaluations); closed / open loop: wall "
+          f"{wall / free_wall:.2f}, evaluations {s.rhs_evaluations / f.rhs_evaluations:.2f}")
     print(f"  position and twist deviation from an rtol 1e-10 run: {error:.2e} of their range")
 
 

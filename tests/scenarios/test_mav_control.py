@@ -35,10 +35,15 @@ def test_hover_holds_pitch_and_altitude_over_twenty_cycles():
 
 def test_commanded_climb_rises_as_fig_5b_without_tumbling():
     """A climb of 0.1 m commanded over 0.4 s (10 cycles): the MAV rises about 0.1 m in 0.4 s
-    (the paper's Fig. 5b) and its pitch never leaves +-60 deg of upright (no tumble)."""
+    (the paper's Fig. 5b) and its pitch never leaves +-60 deg of upright (no tumble); over the
+    cycles judged (after the ramp and 4 settling cycles) its cycle-mean altitude follows the
+    commanded ramp within 1 cm and the passive twist keeps the paper's amplitude (about 40 deg)
+    while it climbs."""
     m = mav.run("controlled", cycles=10, control=HoverControl(climb=0.1)).metrics
     assert m["rise_at_0.4s_m"] == pytest.approx(0.1, abs=0.02)
     assert m["max_pitch_deviation_deg"] < 60.0
+    assert m["judged_cycles"] == 5 and m["cycle_altitude_max_deviation_m"] <= 0.01
+    assert 35.0 <= m["judged_twist_amplitude_deg"] <= 45.0
 
 
 def _cycle_mean_roll_deg(run):
