@@ -10,7 +10,9 @@ machine (install excluded).
 
 With ``--profile`` the cold run records Numba's compile events (``numba.core.event``) and
 prints the functions whose compilation took longest (exclusive of the functions they compile
-in turn) and those compiled more than once (several specialisations).
+in turn), the share of the total spent inside LLVM (optimisation and machine code; the rest is
+Numba's typing and lowering, in Python) and the functions compiled more than once (several
+specialisations).
 
 Usage::
 
@@ -53,15 +55,26 @@ if profile:
             if stack:
                 stack[-1][1] += spent
 
+    class LLVMTime(event.Listener):      # CPU time in LLVM: parsing, optimisation, machine code
+        total, since = 0.0, 0.0
+
+        def on_start(self, ev):
+            self.since = time.process_time()
+
+        def on_end(self, ev):
+            self.total += time.process_time() - self.since
+
     event.register("numba:compile", Recorder())
+    llvm = LLVMTime()
+    event.register("numba:llvm_lock", llvm)
 from softloco.cli import main
 code = main(sys.argv[2:])
 if profile:
     print("compilation (CPU s, exclusive), the 25 longest:", file=sys.stderr)
     for name, spent in exclusive.most_common(25):
         print(f"  {spent:7.2f} s  x{count[name]}  {name}", file=sys.stderr)
-    print(f"  total {sum(exclusive.values()):.1f} s in {sum(count.values())} compilations",
-          file=sys.stderr)
+    print(f"  total {sum(exclusive.values()):.1f} s in {sum(count.values())} compilations, "
+          f"of which {llvm.total:.1f} s in LLVM", file=sys.stderr)
     several = sorted(name for name in count if count[name] > 1 and name.startswith("softloco"))
     print("softloco functions compiled more than once:", ", ".join(
         f"{name} x{count[name]}" for name in several) or "none", file=sys.stderr)
