@@ -18,11 +18,17 @@ Usage::
 
     python benchmarks/bench_cold_start.py              # full: the README's command
     python benchmarks/bench_cold_start.py --profile    # and where the compilation goes
+    python benchmarks/bench_cold_start.py --speed 3    # and the warm simulation's time, 3 runs
     python benchmarks/bench_cold_start.py --quick      # smoke run (CI): 'softloco demo', short
+
+``--speed N`` then runs the command N more times from the warm cache without its figures and
+prints the time the simulation itself took in each (the compiled code's speed: an
+optimisation level that compiles faster must not make it slower).
 """
 
 import argparse
 import os
+import re
 import resource
 import subprocess
 import sys
@@ -104,11 +110,20 @@ def timed_run(source, cache, arguments, workdir, profile=False):
     return wall, cpu, done.stdout, done.stderr
 
 
+def simulation_seconds(report):
+    """The seconds the simulation took, read off a run's report ('... simulated in 1.43 s')."""
+    return float(re.search(r"simulated in ([0-9.]+) s", report).group(1))
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="smoke run: a short 'demo'")
     parser.add_argument("--profile", action="store_true", help="where the compilation goes")
+    parser.add_argument("--speed", type=int, default=0, metavar="N",
+                        help="N warm runs without figures: the simulation's time")
     args = parser.parse_args()
+    if args.quick and args.speed:
+        parser.error("--speed times the README's command, not the --quick demo")
     arguments = (["demo", "--duration", "0.01", "--no-plots"] if args.quick
                  else ["run", "mav-hovering"])
     with tempfile.TemporaryDirectory() as folder:
@@ -119,6 +134,8 @@ def main():
               f"load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores")
         cold_wall, cold_cpu, _, err = timed_run(source, cache, arguments, folder, args.profile)
         warm_wall, warm_cpu, report, _ = timed_run(source, cache, arguments, folder)
+        speeds = [simulation_seconds(timed_run(source, cache, [*arguments, "--no-plots"],
+                                               folder)[2]) for _ in range(args.speed)]
     print(f"  cold: {cold_wall:6.1f} s wall, {cold_cpu:6.1f} s CPU")
     print(f"  warm: {warm_wall:6.1f} s wall, {warm_cpu:6.1f} s CPU")
     print(f"  compilation (cold - warm): {cold_cpu - warm_cpu:6.1f} s CPU")
@@ -126,6 +143,9 @@ def main():
         print(f"  cold CPU time / target {TARGET_SECONDS:.0f} s: {cold_cpu / TARGET_SECONDS:.2f}")
     print("the warm run's report:\n" + "\n".join(line for line in report.splitlines()
                                                   if not line.startswith("  /")))
+    if speeds:
+        print("warm simulation time, runs without figures: "
+              + ", ".join(f"{seconds:.2f} s" for seconds in speeds))
     if args.profile:
         print("\n".join(line for line in err.splitlines() if not line.startswith("softloco:")))
 
