@@ -127,7 +127,9 @@ def _ellipse_outline(pose, a, b, n=40):
 
 def animate(run, path, frames=80, fps=20):
     """Fig. 4: the MAV in 3D (body outline, wing leading and trailing edges), ``frames``
-    evenly spaced samples; returns the path written (.mp4 or .gif)."""
+    evenly spaced samples; returns the path written (.mp4 or .gif). The lines are drawn once
+    and moved from frame to frame (clearing the 3-D axes at every frame cost most of the
+    animation's time)."""
     from softloco.scenarios.mav_hovering import WINGS, wing_outline
 
     traj, p = run.trajectory, run.parameters
@@ -136,27 +138,28 @@ def animate(run, path, frames=80, fps=20):
     ax = fig.add_subplot(projection="3d")
     centre = traj.base_pose[:, :3, 3]
     reach = p.span + p.half_length
+    body, = ax.plot([], [], [], color="0.3")
+    wings = [(ax.plot([], [], [], color="tab:blue")[0], ax.plot([], [], [], color="k", lw=2)[0])
+             for _ in WINGS]
+    path_line, = ax.plot([], [], [], color="tab:red", lw=0.8)
+    ax.set_box_aspect((1, 1, 1))
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.set_zlabel("z [m]")
 
     def update(k):
         i = picks[k]
-        ax.cla()
         state = traj.state(i)
-        body = _ellipse_outline(traj.base_pose[i], p.half_width, p.half_length)
-        ax.plot(*body.T, color="0.3")
-        for wing in WINGS:
+        body.set_data_3d(*_ellipse_outline(traj.base_pose[i], p.half_width, p.half_length).T)
+        for wing, (outline_line, leading_line) in zip(WINGS, wings, strict=True):
             leading, trailing = wing_outline(run.model, state, wing, p)
-            outline = np.concatenate((leading, trailing[::-1], leading[:1]))
-            ax.plot(*outline.T, color="tab:blue")
-            ax.plot(*leading.T, color="k", lw=2)
-        ax.plot(*centre[: i + 1].T, color="tab:red", lw=0.8)
+            outline_line.set_data_3d(*np.concatenate((leading, trailing[::-1], leading[:1])).T)
+            leading_line.set_data_3d(*leading.T)
+        path_line.set_data_3d(*centre[: i + 1].T)
         c = centre[i]
         ax.set_xlim(c[0] - reach, c[0] + reach)
         ax.set_ylim(c[1] - reach, c[1] + reach)
         ax.set_zlim(c[2] - reach, c[2] + reach)
-        ax.set_box_aspect((1, 1, 1))
-        ax.set_xlabel("x [m]")
-        ax.set_ylabel("y [m]")
-        ax.set_zlabel("z [m]")
         ax.set_title(f"t = {traj.time[i]:.3f} s")
 
     return save_animation(fig, update, len(picks), path, fps)
