@@ -96,7 +96,7 @@ def _arm_into(poses, j, i, arm):
         arm[r] = poses[j, r, 3] - poses[i, r, 3]
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True)
 def exponential_joint_motions(model, ws, q, dq):
     """Relative poses ``exp_g``, body-frame motion subspaces ``exp_S`` and ``exp_nu = dS/dt dq``
     of every exponential joint (rows of other joints untouched).
@@ -395,7 +395,7 @@ def _modal_body_terms(model, ws, q, dq, modal_force, added_modal):
             ws.pA[j, r] = -ws.pA[j, r]
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True)
 def body_terms_pass(model, ws, q, dq, tau_imposed, external_wrench, added_inertia,
                     added_modal_inertia):
     """Each body's inertia ``IA[j]`` and bias wrench ``pA[j]`` (eq. 53; eq. 17 for modal
@@ -456,7 +456,7 @@ def _free_single_dof(K, C, IA, pA, S, U, u, D_inv, c, Ia, pa, j, s, q, dq, tau_i
             Ia[r, col] = Ia[col, r] = IA[j, r, col] - scaled * U[s, col]
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True)
 def articulated_pass(model, ws, q, dq, imposed, ddq_imposed, tau_imposed):
     """Backward recursion (eqs. 56-68), leaf to root: articulated inertias ``IA`` and bias
     wrenches ``pA``, the free joints' ``U``, ``D_inv``, ``u``, the modal bodies condensed
@@ -536,7 +536,7 @@ def articulated_pass(model, ws, q, dq, imposed, ddq_imposed, tau_imposed):
         shift_wrench_add_into(pa, arm, pA[i])
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True)
 def base_acceleration_pass(ws, base_imposed, base_acceleration_imposed):
     """Locomotion model (eq. 22): ``M_0^+ A_0 = F_0^+ = -pA_0`` gives the base acceleration
     ``A[0]``, unless it is imposed (``base_imposed``: a moving clamp; then ``body_wrench[0]``
@@ -558,7 +558,7 @@ def base_acceleration_pass(ws, base_imposed, base_acceleration_imposed):
             ws.body_wrench[0, r] = 0.0
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True)
 def acceleration_pass(model, ws, q, dq, imposed, ddq_imposed, tau_imposed, full_outputs):
     """Second forward recursion (eqs. 69-73), root to leaf: body accelerations ``A``, the free
     joints' accelerations into ``ddq`` (eq. 71), the imposed joints' torques into ``tau``

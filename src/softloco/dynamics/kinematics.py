@@ -118,7 +118,7 @@ def system_invariants(model, ws, base_pose, base_twist, q, dq):
     return momentum, first_moment, kinetic, potential, elastic
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True)
 def _modal_invariants(modal_index, modal_point_scalars, modal_point_inertia, modal_point_shapes,
                       modal_stiffness, poses, body_twists, q, dq):
     """Momentum (6,), first moment of mass (3,), kinetic and elastic energy of the modal bodies,

@@ -847,7 +847,7 @@ def _spline(param, starts, coef, t):
     return r, (3.0 * a * x + 2.0 * b) * x + c, 6.0 * a * x + 2.0 * b
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True)
 def time_law_values(table, python_values, t, out):
     """Write ``r, r_dot, r_ddot`` of every time law at ``t`` into ``out`` (L, 3).
 
@@ -866,7 +866,7 @@ def time_law_values(table, python_values, t, out):
                                                python_values[p, 2])
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True)
 def apply_motions(table, values, q, dq, ddq_imposed):
     """Overwrite imposed coordinates of ``q, dq`` (nv,) with their laws; fill ``ddq_imposed``."""
     for dof in range(q.shape[0]):
@@ -908,7 +908,7 @@ def _controller_output(command, error, gains, states, z, z_rate):
     return output
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True)
 def torque_law_values(table, values, q, dq, z, tau, z_rate):
     """Add the compiled torque laws at the state ``q, dq`` (nv,) and controller states ``z``
     to ``tau`` (nv,); write the rates of the PID integrals into ``z_rate``."""

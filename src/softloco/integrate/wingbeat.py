@@ -189,7 +189,7 @@ def _errors(control, values, base_pose, base_twist, error, rate):
     rate[3:] = base_twist[3:]
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True)
 def modulate_motions(control, table, values, t, base_pose, base_twist, z, z_rate):
     """Add the :class:`WingbeatTable` ``control``'s modulation to the values ``r, r_dot,
     r_ddot`` (L, 3) of its joints' Harmonic laws (of the law table ``table``) at time ``t``,

@@ -196,7 +196,7 @@ def new_point_scratch(n):
 # The compiled evaluation of a LoadTable
 # ---------------------------------------------------------------------------------------------
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True)
 def _flow_at_points(flows, f, motion, first, n, scratch, t):
     """The flow row f at the n points from ``first`` into the scratch arrays (zero at rest;
     left as the caller wrote them for FLOW_GIVEN)."""
@@ -215,7 +215,7 @@ def _flow_at_points(flows, f, motion, first, n, scratch, t):
               scratch.gradient[first:stop], scratch.rate[first:stop])
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True)
 def point_load_densities(loads, motion, t, gravity, scratch):
     """Sum every load of ``loads`` (LoadTable) into ``scratch.density`` (np, 6) and
     ``scratch.added`` (np, 6, 6) (point frames), at time t (s), points moving as ``motion``,
@@ -272,7 +272,7 @@ def point_load_densities(loads, motion, t, gravity, scratch):
                         added_density[i, a, b] += added[c, a, b]
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True)
 def evaluate_point_loads(loads, points, modal_index, gravity, t, body_poses, body_twists, q, dq,
                          motion, scratch, wrench, added_body, force, added_modal):
     """Point kinematics, loads and projection in one call: writes the bodies' ``wrench``
