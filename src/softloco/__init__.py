@@ -6,8 +6,9 @@ the locomotion acceleration, the accelerations of torque-driven joints and the t
 motion-driven joints.
 """
 
-# first: clears a stale Numba cache; then the one line said while kernels compile (terminal)
-from softloco import _compile_notice, _numba_cache  # noqa: F401
+# first: softloco's optimisation level, clears a stale Numba cache; then the one line said while
+# kernels compile (terminal)
+from softloco import _compile_level, _compile_notice, _numba_cache  # noqa: F401
 from softloco.dynamics import (
     DynamicsResult,
     Invariants,

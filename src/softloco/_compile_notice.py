@@ -24,7 +24,8 @@ TICK = 0.5
 MESSAGE = "softloco: compiling the kernels, first run only"
 
 
-def _is_ours(ev):
+def is_ours(ev):
+    """Whether the compile event ``ev`` is of one of softloco's functions."""
     dispatcher = ev.data.get("dispatcher") if isinstance(ev.data, dict) else None
     module = getattr(getattr(dispatcher, "py_func", None), "__module__", "") or ""
     return module == "softloco" or module.startswith("softloco.")
@@ -48,7 +49,7 @@ class CompileNotice(event.Listener):
         self.installed = False
 
     def on_start(self, ev):
-        if not _is_ours(ev):
+        if not is_ours(ev):
             return
         with self._lock:
             self._depth += 1
@@ -63,7 +64,7 @@ class CompileNotice(event.Listener):
                     self._ticker.start()
 
     def on_end(self, ev):
-        if not _is_ours(ev):
+        if not is_ours(ev):
             return
         with self._lock:
             self.compiled += 1
