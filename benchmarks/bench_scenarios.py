@@ -115,9 +115,11 @@ def bench_fish(fraction, rtol):
     s = run.trajectory.statistics
     print(f"dead fish, {duration:.3f} s simulated ({fraction:g} vortex period), 50 segments x 6 "
           f"Gauss points, 64 vortices, Radau IIA rtol {rtol:g}:")
-    print(f"  wall {wall:.2f} s ({s.steps} steps, {s.rhs_evaluations} evaluations, "
+    print(f"  wall {wall:.2f} s ({s.steps} steps, {s.rejected} rejected, {s.rhs_evaluations} "
+          f"evaluations ({s.rhs_evaluations / max(s.steps, 1):.1f} per step), {s.jacobians} "
+          f"Jacobians, {s.lu_decompositions} LU pairs, "
           f"{1e6 * wall / max(s.rhs_evaluations, 1):.0f} us per evaluation); "
-          f"{wall / duration:.1f}x slower than real time")
+          f"{wall / duration:.2f} s of wall time per simulated second")
     per_period = wall / fraction
     print(f"  per vortex period: {per_period:.2f} s; paper (C): {FISH_PAPER_SECONDS_PER_PERIOD:.0f} s "
           f"-> {FISH_PAPER_SECONDS_PER_PERIOD / per_period:.0f}x faster; target < 1 s: "

@@ -31,7 +31,6 @@ import numpy as np
 from softloco.dynamics.modal import section_motion_into, section_twist_into
 from softloco.spatial.action import (
     Ad_inv_transpose_wrench_into,
-    Ad_inv_twist_into,
     compose_into,
     inertia_in_frame_into,
 )
@@ -63,6 +62,27 @@ def new_point_motion(table):
                        np.zeros((n, 6)), np.zeros((n, 6, NE)))
 
 
+@numba.njit(cache=True, inline="always")
+def _fixed_point_into(i, b, local, body_poses, body_twists, pose, twist):
+    """Pose ``pose[i] = g_b h_i`` and twist ``twist[i] = Ad(h_i)^-1 eta_b`` = (R^T (v - p x w),
+    R^T w) of point i fixed on body b, ``h_i = local[i]`` = (R, p): whole arrays and indices,
+    numbers inside (a per-point view costs a reference count in the loop)."""
+    v0, v1, v2 = body_twists[b, 0], body_twists[b, 1], body_twists[b, 2]
+    w0, w1, w2 = body_twists[b, 3], body_twists[b, 4], body_twists[b, 5]
+    p0, p1, p2 = local[i, 0, 3], local[i, 1, 3], local[i, 2, 3]
+    v0, v1, v2 = v0 - (p1 * w2 - p2 * w1), v1 - (p2 * w0 - p0 * w2), v2 - (p0 * w1 - p1 * w0)
+    for r in range(3):
+        twist[i, r] = local[i, 0, r] * v0 + local[i, 1, r] * v1 + local[i, 2, r] * v2
+        twist[i, 3 + r] = local[i, 0, r] * w0 + local[i, 1, r] * w1 + local[i, 2, r] * w2
+        for col in range(4):
+            pose[i, r, col] = (body_poses[b, r, 0] * local[i, 0, col]
+                               + body_poses[b, r, 1] * local[i, 1, col]
+                               + body_poses[b, r, 2] * local[i, 2, col])
+        pose[i, r, 3] += body_poses[b, r, 3]
+        pose[i, 3, r] = 0.0
+    pose[i, 3, 3] = 1.0
+
+
 @numba.njit(cache=True)
 def point_kinematics(table, modal_index, body_poses, body_twists, q, dq, motion):
     """Fill ``motion`` (:class:`PointMotion`) from the bodies' poses (nb, 4, 4) (body to
@@ -82,15 +102,33 @@ def point_kinematics(table, modal_index, body_poses, body_twists, q, dq, motion)
         b = body[i]
         ne = modal_index[b, 0]
         if ne == 0:
-            Ad_inv_twist_into(local[i], body_twists[b], twist[i])
-        else:
-            start = modal_index[b, 1]
-            r, dr = q[start:start + ne], dq[start:start + ne]
-            section_motion_into(abscissa[i], shapes[i, 0], shapes[i, 1], ne, r, dr, local[i],
-                                jacobian[i], J_dot_dr, work)
-            section_twist_into(local[i], jacobian[i], J_dot_dr, ne, body_twists[b], dr,
-                               frame_twist, elastic_twist, twist[i], bias[i])
+            _fixed_point_into(i, b, local, body_poses, body_twists, pose, twist)
+            continue
+        start = modal_index[b, 1]
+        r, dr = q[start:start + ne], dq[start:start + ne]
+        section_motion_into(abscissa[i], shapes[i, 0], shapes[i, 1], ne, r, dr, local[i],
+                            jacobian[i], J_dot_dr, work)
+        section_twist_into(local[i], jacobian[i], J_dot_dr, ne, body_twists[b], dr,
+                           frame_twist, elastic_twist, twist[i], bias[i])
         compose_into(body_poses[b], local[i], pose[i])
+
+
+@numba.njit(cache=True, inline="always")
+def _fixed_wrench_onto(i, b, w, local, density, wrench):
+    """``wrench[b] += w Ad(h_i)^-T density[i]`` = (R f, R m + p x R f) for point i fixed on
+    body b, ``h_i = local[i]`` = (R, p), weight w: indices and numbers, no per-point view."""
+    f0, f1, f2 = w * density[i, 0], w * density[i, 1], w * density[i, 2]
+    m0, m1, m2 = w * density[i, 3], w * density[i, 4], w * density[i, 5]
+    F0 = local[i, 0, 0] * f0 + local[i, 0, 1] * f1 + local[i, 0, 2] * f2
+    F1 = local[i, 1, 0] * f0 + local[i, 1, 1] * f1 + local[i, 1, 2] * f2
+    F2 = local[i, 2, 0] * f0 + local[i, 2, 1] * f1 + local[i, 2, 2] * f2
+    p0, p1, p2 = local[i, 0, 3], local[i, 1, 3], local[i, 2, 3]
+    wrench[b, 0] += F0
+    wrench[b, 1] += F1
+    wrench[b, 2] += F2
+    wrench[b, 3] += local[i, 0, 0] * m0 + local[i, 0, 1] * m1 + local[i, 0, 2] * m2 + p1 * F2 - p2 * F1
+    wrench[b, 4] += local[i, 1, 0] * m0 + local[i, 1, 1] * m1 + local[i, 1, 2] * m2 + p2 * F0 - p0 * F2
+    wrench[b, 5] += local[i, 2, 0] * m0 + local[i, 2, 1] * m1 + local[i, 2, 2] * m2 + p0 * F1 - p1 * F0
 
 
 @numba.njit(cache=True)
@@ -119,8 +157,11 @@ def project_point_loads(table, modal_index, motion, density, added, moving_only,
     for i in range(body.shape[0]):
         b = body[i]
         w = weight[i]
-        local = local_all[i]
         ne = modal_index[b, 0]
+        if ne == 0 and moving_only:
+            _fixed_wrench_onto(i, b, w, local_all, density, wrench)
+            continue
+        local = local_all[i]
         for r in range(6):
             total = density[i, r]
             if ne > 0:                     # the bias c is zero on rigid bodies and segments
@@ -130,8 +171,6 @@ def project_point_loads(table, modal_index, motion, density, added, moving_only,
         Ad_inv_transpose_wrench_into(local, load, body_load)
         for r in range(6):
             wrench[b, r] += body_load[r]
-        if ne == 0 and moving_only:
-            continue
         M = added[i]
         inertia_in_frame_into(local, M, block, rotated)
         for r in range(6):

@@ -17,7 +17,8 @@ S_ERROR_OLD = 3     # Radau: error norm of the previous step (NaN: none)
 S_STEP_PREV = 4     # Radau: size of the last accepted step (for the Newton starting guess), s
 S_VALUE = 5         # the offending value when a run diverged
 S_MAX_ENERGY = 6    # energy limit in force, J (settings.max_energy, or set from E(0))
-N_SCALARS = 7
+S_CONTRACTION = 7   # Radau: theta / (1 - theta) of the last Newton iteration (theta its rate)
+N_SCALARS = 8
 
 # counters (int64)
 C_STEPS = 0         # accepted steps
@@ -48,7 +49,7 @@ class Carry(NamedTuple):
     anchor : (4, 4)     base pose at the current time (the chart origin).
     y : (n,)            state vector in the chart (``theta = y[:6]`` is zero between steps).
     f : (n,)            dy/dt at (t, y).
-    scalars : (7,)      ``S_*`` entries.
+    scalars : (8,)      ``S_*`` entries.
     counters : (11,)    ``C_*`` entries, int64.
     jac : (n, n)        Radau: Jacobian of the right-hand side ((1, 1) for explicit methods).
     sol : (n, 3)        Radau: collocation polynomial of the last step, ``y(t + x h) - y(t) =
@@ -65,8 +66,14 @@ class Carry(NamedTuple):
 
 
 class Workspace(NamedTuple):
-    """Radau's Newton matrices: ``mu_real / h I - J`` and ``mu_complex / h I - J`` factored.
+    """Radau's Newton matrices ``gamma I - J`` (``gamma = mu_real / h`` and ``mu_complex / h``)
+    factored by blocks (:func:`softloco.integrate.radau.factor_newton_matrices`): the LU factors
+    of the Schur complement on the m = n - 6 - nq velocity rows, and the inverse of the 6 x 6
+    base-rotation block.
 
+    lu_real, lu_complex : (m, m)            float64 / complex128 LU factors.
+    pivots_real, pivots_complex : (m,)      int64 row swaps.
+    block_real, block_complex : (6, 6)      ``(gamma I - J[:6, :6])^-1``.
     valid : (1,) int64  1 while the factors match the current Jacobian and step.
     """
 
@@ -74,6 +81,8 @@ class Workspace(NamedTuple):
     pivots_real: np.ndarray
     lu_complex: np.ndarray
     pivots_complex: np.ndarray
+    block_real: np.ndarray
+    block_complex: np.ndarray
     valid: np.ndarray
 
 
@@ -82,13 +91,16 @@ def new_carry(n, implicit):
     m = n if implicit else 1
     scalars = np.zeros(N_SCALARS)
     scalars[S_STEP_OLD] = scalars[S_ERROR_OLD] = np.nan
+    scalars[S_CONTRACTION] = 1.0
     return Carry(np.eye(4), np.zeros(n), np.zeros(n), scalars,
                  np.zeros(N_COUNTERS, dtype=np.int64), np.zeros((m, m)), np.zeros((n, 3)))
 
 
-def new_workspace(n, implicit):
-    """A :class:`Workspace` with no valid factors (sized (1, 1) for explicit methods)."""
-    m = n if implicit else 1
+def new_workspace(n, nq, implicit):
+    """A :class:`Workspace` with no valid factors for a state of size n with nq joint
+    coordinates (sized (1, 1) for explicit methods)."""
+    m = n - 6 - nq if implicit else 1
     return Workspace(np.zeros((m, m)), np.zeros(m, dtype=np.int64),
                      np.zeros((m, m), dtype=np.complex128), np.zeros(m, dtype=np.int64),
+                     np.zeros((6, 6)), np.zeros((6, 6), dtype=np.complex128),
                      np.zeros(1, dtype=np.int64))

@@ -276,10 +276,10 @@ def _solve_stages(system, settings, carry, work, h, Z, scale, newton_tol):
     radau.starting_guess(carry.sol, counters[C_HAVE_SOL] == 1, h, carry.scalars[S_STEP_PREV], Z)
     while True:
         if work.valid[0] == 0:
-            radau.factor_newton_matrices(carry.jac, h, work, counters)
+            radau.factor_newton_matrices(carry.jac, system.nq, h, work, counters)
         converged, iterations, rate = radau.solve_collocation(
             system, carry.scalars[S_TIME], carry.anchor, carry.y, h, Z, scale,
-            newton_tol, work, counters)
+            newton_tol, carry.jac, carry.scalars, work, counters)
         if converged or counters[C_JAC_CURRENT] == 1:
             return converged, iterations, rate
         radau.jacobian(system, carry.scalars[S_TIME], carry.anchor, carry.y,
@@ -296,7 +296,7 @@ def _radau_step(system, settings, carry, work, Z, y_new):
     t, y, counters = carry.scalars[S_TIME], carry.y, carry.counters
     n = y.shape[0]
     rtol, atol = settings.rtol, settings.atol
-    newton_tol = max(10.0 * np.finfo(np.float64).eps / rtol, min(0.03, math.sqrt(rtol)))
+    newton_tol = radau.newton_tolerance(rtol)
     h_abs = carry.scalars[S_STEP]
     h_abs_old, error_old = carry.scalars[S_STEP_OLD], carry.scalars[S_ERROR_OLD]
     if h_abs > settings.max_step:
@@ -330,7 +330,7 @@ def _radau_step(system, settings, carry, work, Z, y_new):
             carry.scalars[S_STEP] = settings.dt
             return h, False
         error = radau.error_estimate(system, t, carry.anchor, y, carry.f, Z, h,
-                                     y_new, rtol, atol, rejected, work, counters)
+                                     y_new, rtol, atol, rejected, carry.jac, work, counters)
         safety = SAFETY * (2 * radau.NEWTON_MAXITER + 1) / (2 * radau.NEWTON_MAXITER + iterations)
         if not error <= 1.0:
             factor = radau.predict_factor(h_abs, h_abs_old, error, error_old)

@@ -1,14 +1,19 @@
 """Compiled Radau IIA (order 5) for stiff systems: Jacobian, simplified Newton, one step.
 
 The algorithm is Hairer and Wanner's RADAU5 (*Solving ODEs II*, Sec. IV.8) as SciPy's ``Radau``
-writes it, compiled, with two changes for the Lie-group state:
+writes it, compiled, with RADAU5's own test of the first Newton iteration (the contraction of
+earlier steps' iterations carried over, so a step can converge in one iteration: SciPy's needs
+two), and with two changes for the Lie-group state:
 
 * every step starts in the chart of its initial pose (theta = 0), so the Newton starting guess
   extrapolated from the last step's collocation polynomial is shifted by that polynomial's end
   value (a first-order change of chart, enough for a starting guess);
 * the Jacobian is structured: the kinematic rows are exact (``d theta_dot / d theta =
   -ad(eta_0) / 2`` and ``I`` at theta = 0, ``dq_dot / d dq = I`` for free coordinates), the
-  dynamic rows are forward differences, one evaluation per free column (12 + 2 n_free).
+  dynamic rows are forward differences, one evaluation per free column (12 + 2 n_free);
+  the Newton matrices are factored by blocks on these kinematic rows (a Schur complement on
+  the n - 6 - nq velocity rows: for the 50-segment fish 55 x 55 instead of 110 x 110 LU
+  factors, about a fifth of the work).
 """
 
 import math
@@ -21,6 +26,7 @@ from softloco.integrate.carry import (
     C_NFEV,
     C_NJEV,
     C_NLU,
+    S_CONTRACTION,
 )
 from softloco.integrate.explicit import rms_norm
 from softloco.integrate.linalg import lu_factor, lu_solve
@@ -74,19 +80,97 @@ def jacobian(system, t, anchor, y, f, rtol, atol, jac, counters):
     counters[C_JAC_CURRENT] = 1
 
 
+@numba.njit(cache=True, inline="always")
+def _velocity_row(j, nq):
+    """Row in the state of the j-th velocity component (eta_0, then dq and the controller)."""
+    return 6 + j if j < 6 else 6 + nq + j
+
+
 @numba.njit(cache=True)
-def factor_newton_matrices(jac, h, work, counters):
-    """Factor ``mu_real / h I - J`` and ``mu_complex / h I - J``; False if singular."""
-    n = jac.shape[0]
-    for r in range(n):
-        for col in range(n):
-            work.lu_real[r, col] = -jac[r, col]
-            work.lu_complex[r, col] = -jac[r, col]
-        work.lu_real[r, r] += RADAU_MU_REAL / h
-        work.lu_complex[r, r] += RADAU_MU_COMPLEX / h
+def _factor_blocks(jac, nq, gamma, lu, pivots, block):
+    """Factor ``gamma I - J`` by blocks, using the kinematic rows :func:`jacobian` writes.
+
+    With the positions p = (theta, q) (6 + nq) and the velocities v = (eta_0, dq, z) (m), J is
+    [[A, E], [J_p, J_v]]: A = J[:6, :6] on theta (zero on q), E = I on eta_0 and the 0/1
+    diagonal of ``dq_dot / d dq`` on dq. So D = gamma I - A is block diagonal and the Newton
+    system reduces to the Schur complement ``S = gamma I - J_v - J_p D^-1 E`` (m, m), factored
+    into ``lu``, ``pivots``; ``block`` (6, 6) receives ``(gamma I - A_theta)^-1``. False if
+    singular.
+    """
+    d = np.empty_like(block)
+    for r in range(6):
+        for col in range(6):
+            d[r, col] = -jac[r, col]
+        d[r, r] += gamma
+    p6 = np.empty(6, dtype=np.int64)
+    if not lu_factor(d, p6):
+        return False
+    e = np.empty_like(block[0])
+    for col in range(6):
+        e[:] = 0.0
+        e[col] = 1.0
+        lu_solve(d, p6, e)
+        for r in range(6):
+            block[r, col] = e[r]
+    m = lu.shape[0]
+    for j in range(m):
+        row = _velocity_row(j, nq)
+        for col in range(m):
+            lu[j, col] = -jac[row, _velocity_row(col, nq)]
+        lu[j, j] += gamma
+        for col in range(6):
+            acc = 0.0 * gamma
+            for i in range(6):
+                acc += jac[row, i] * block[i, col]
+            lu[j, col] -= acc
+        for k in range(nq):
+            lu[j, 6 + k] -= jac[row, Q_START + k] * jac[Q_START + k, Q_START + nq + k] / gamma
+    return lu_factor(lu, pivots)
+
+
+@numba.njit(cache=True)
+def newton_solve(jac, nq, gamma, lu, pivots, block, b):
+    """Solve ``(gamma I - J) x = b`` (n,) in place from the factors of :func:`_factor_blocks`:
+    u = D^-1 b_p, then S x_v = b_v + J_p u, then x_p = u + D^-1 E x_v."""
+    m = lu.shape[0]
+    u = np.empty_like(b)
+    for i in range(6):
+        acc = 0.0 * b[0]
+        for col in range(6):
+            acc += block[i, col] * b[col]
+        u[i] = acc
+    for k in range(nq):
+        u[6 + k] = b[Q_START + k] / gamma
+    s = np.empty_like(b)
+    for j in range(m):
+        row = _velocity_row(j, nq)
+        acc = b[row]
+        for i in range(6):
+            acc += jac[row, i] * u[i]
+        for k in range(nq):
+            acc += jac[row, Q_START + k] * u[6 + k]
+        s[j] = acc
+    lu_solve(lu, pivots, s)
+    for i in range(6):
+        acc = u[i]
+        for col in range(6):
+            acc += block[i, col] * s[col]
+        b[i] = acc
+    for k in range(nq):
+        b[Q_START + k] = u[6 + k] + jac[Q_START + k, Q_START + nq + k] * s[6 + k] / gamma
+    for j in range(m):
+        b[_velocity_row(j, nq)] = s[j]
+
+
+@numba.njit(cache=True)
+def factor_newton_matrices(jac, nq, h, work, counters):
+    """Factor ``mu_real / h I - J`` and ``mu_complex / h I - J`` (by blocks, ``nq`` joint
+    coordinates); False if singular."""
     counters[C_NLU] += 1
-    ok = lu_factor(work.lu_real, work.pivots_real)
-    ok = lu_factor(work.lu_complex, work.pivots_complex) and ok
+    ok = _factor_blocks(jac, nq, RADAU_MU_REAL / h, work.lu_real, work.pivots_real,
+                        work.block_real)
+    ok = _factor_blocks(jac, nq, RADAU_MU_COMPLEX / h, work.lu_complex, work.pivots_complex,
+                        work.block_complex) and ok
     work.valid[0] = 1 if ok else 0
     return ok
 
@@ -107,8 +191,14 @@ def starting_guess(sol, have_sol, h, h_prev, Z):
 
 
 @numba.njit(cache=True, inline="always")
-def solve_collocation(system, t, anchor, y, h, Z, scale, tol, work, counters):
-    """Simplified Newton iteration on the collocation system (Z (3, n) updated in place).
+def solve_collocation(system, t, anchor, y, h, Z, scale, tol, jac, scalars, work, counters):
+    """Simplified Newton iteration on the collocation system (Z (3, n) updated in place), with
+    the Jacobian ``jac`` (n, n) whose Newton matrices ``work`` holds factored.
+
+    Convergence is declared, as in Hairer and Wanner's RADAU5, once ``kappa ||dW|| < tol``,
+    kappa = theta / (1 - theta) from the rate theta of this iteration or, at the first
+    iteration, from the last one of earlier steps (``scalars[S_CONTRACTION]``, raised to 0.8,
+    updated here): a good starting guess converges in one iteration.
 
     Returns (converged, iterations, rate of convergence or NaN).
     """
@@ -120,6 +210,7 @@ def solve_collocation(system, t, anchor, y, h, Z, scale, tol, work, counters):
     f_complex = np.empty(n, dtype=np.complex128)
     mu_real = RADAU_MU_REAL / h
     mu_complex = RADAU_MU_COMPLEX / h
+    contraction = max(scalars[S_CONTRACTION], _EPS) ** 0.8
     dw_norm_old, rate = math.nan, math.nan
     for k in range(NEWTON_MAXITER):
         for i in range(3):
@@ -136,8 +227,10 @@ def solve_collocation(system, t, anchor, y, h, Z, scale, tol, work, counters):
                             + complex(RADAU_TI[1, 1], RADAU_TI[2, 1]) * F[1, r]
                             + complex(RADAU_TI[1, 2], RADAU_TI[2, 2]) * F[2, r]
                             - mu_complex * complex(W[1, r], W[2, r]))
-        lu_solve(work.lu_real, work.pivots_real, f_real)
-        lu_solve(work.lu_complex, work.pivots_complex, f_complex)
+        newton_solve(jac, system.nq, mu_real, work.lu_real, work.pivots_real,
+                     work.block_real, f_real)
+        newton_solve(jac, system.nq, mu_complex, work.lu_complex, work.pivots_complex,
+                     work.block_complex, f_complex)
         total = 0.0
         for r in range(n):
             total += ((f_real[r] / scale[r]) ** 2 + (f_complex[r].real / scale[r]) ** 2
@@ -148,15 +241,29 @@ def solve_collocation(system, t, anchor, y, h, Z, scale, tol, work, counters):
         if not math.isnan(rate) and (
                 rate >= 1.0 or rate ** (NEWTON_MAXITER - k) / (1.0 - rate) * dw_norm > tol):
             return False, k + 1, rate
+        if not math.isnan(rate):
+            contraction = rate / (1.0 - rate)
+            scalars[S_CONTRACTION] = contraction
         for r in range(n):
             W[0, r] += f_real[r]
             W[1, r] += f_complex[r].real
             W[2, r] += f_complex[r].imag
         Z[:, :] = RADAU_T @ W
-        if dw_norm == 0.0 or (not math.isnan(rate) and rate / (1.0 - rate) * dw_norm < tol):
+        if contraction * dw_norm < tol:
             return True, k + 1, rate
         dw_norm_old = dw_norm
     return False, NEWTON_MAXITER, rate
+
+
+@numba.njit(cache=True, inline="always")
+def newton_tolerance(rtol):
+    """Stopping tolerance ``kappa`` of the Newton iteration in the step's error norm (the norm
+    in which an accepted step's error estimate is below 1): SciPy's ``min(0.03, sqrt(rtol))``,
+    never below 10 eps / rtol. (A looser 0.03 at every rtol, inside Hairer and Wanner's range
+    of 0.01-0.1, halved the dead fish's evaluations at rtol 1e-5 but moved its centre line 77
+    times further from a run at rtol 1e-7: its stage errors then exceed the truncation errors,
+    which the error estimate bounds very conservatively there.)"""
+    return max(10.0 * _EPS / rtol, min(0.03, math.sqrt(rtol)))
 
 
 @numba.njit(cache=True)
@@ -172,14 +279,18 @@ def predict_factor(h_abs, h_abs_old, error, error_old):
 
 
 @numba.njit(cache=True, inline="always")
-def error_estimate(system, t, anchor, y, f, Z, h, y_new, rtol, atol, retry, work, counters):
-    """Radau's embedded error norm of the step (Z the converged stages)."""
+def error_estimate(system, t, anchor, y, f, Z, h, y_new, rtol, atol, retry, jac, work,
+                   counters):
+    """Radau's embedded error norm of the step (Z the converged stages, ``jac`` the Jacobian
+    of the factors in ``work``)."""
     n = y.shape[0]
     ze = np.empty(n)
     for r in range(n):
         ze[r] = (Z[0, r] * RADAU_E[0] + Z[1, r] * RADAU_E[1] + Z[2, r] * RADAU_E[2]) / h
     error = f + ze
-    lu_solve(work.lu_real, work.pivots_real, error)
+    mu_real = RADAU_MU_REAL / h
+    newton_solve(jac, system.nq, mu_real, work.lu_real, work.pivots_real, work.block_real,
+                 error)
     scale = np.empty(n)
     for r in range(n):
         scale[r] = atol[r] + rtol * max(abs(y[r]), abs(y_new[r]))
@@ -190,7 +301,8 @@ def error_estimate(system, t, anchor, y, f, Z, h, y_new, rtol, atol, retry, work
         derivative(system, t, anchor, y + error, fe)
         counters[C_NFEV] += 1
         error = fe + ze
-        lu_solve(work.lu_real, work.pivots_real, error)
+        newton_solve(jac, system.nq, mu_real, work.lu_real, work.pivots_real,
+                     work.block_real, error)
         norm = rms_norm(error, scale)
     return norm
 

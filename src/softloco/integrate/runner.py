@@ -275,7 +275,7 @@ class _Run:
         n, ns, implicit = state_size(system), sample_times.size, settings.method == METHOD_RADAU
         self.tab = tableau(settings.method)
         self.carry = new_carry(n, implicit)
-        self.work = new_workspace(n, implicit)
+        self.work = new_workspace(n, system.nq, implicit)
         self.samples = Samples(sample_times, np.zeros((ns, 4, 4)), np.zeros((ns, n)))
         self.records = new_records(ns, model.nb, model.nq, model.nv)
         self.reports = {}

@@ -226,7 +226,10 @@ def point_load_densities(loads, motion, t, gravity, scratch):
     pose, twist = motion.pose, motion.twist
     coef, added, moving = loads.coef, loads.added, loads.moving
     density[:] = 0.0
-    added_density[:] = 0.0
+    for load in range(loads.kind.shape[0]):
+        if moving[load]:     # elsewhere it stays zero: only moving loads write added densities
+            first = loads.first[load]
+            added_density[first:first + loads.count[load] + (loads.end[load] >= 0)] = 0.0
     out = np.empty(6)
     work = np.empty((WORK_ROWS, 3))
     vectors = np.empty((3, 6))
