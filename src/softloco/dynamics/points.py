@@ -113,24 +113,6 @@ def point_kinematics(table, modal_index, body_poses, body_twists, q, dq, motion)
         compose_into(body_poses[b], local[i], pose[i])
 
 
-@numba.njit(cache=True, inline="always")
-def _fixed_wrench_onto(i, b, w, local, density, wrench):
-    """``wrench[b] += w Ad(h_i)^-T density[i]`` = (R f, R m + p x R f) for point i fixed on
-    body b, ``h_i = local[i]`` = (R, p), weight w: indices and numbers, no per-point view."""
-    f0, f1, f2 = w * density[i, 0], w * density[i, 1], w * density[i, 2]
-    m0, m1, m2 = w * density[i, 3], w * density[i, 4], w * density[i, 5]
-    F0 = local[i, 0, 0] * f0 + local[i, 0, 1] * f1 + local[i, 0, 2] * f2
-    F1 = local[i, 1, 0] * f0 + local[i, 1, 1] * f1 + local[i, 1, 2] * f2
-    F2 = local[i, 2, 0] * f0 + local[i, 2, 1] * f1 + local[i, 2, 2] * f2
-    p0, p1, p2 = local[i, 0, 3], local[i, 1, 3], local[i, 2, 3]
-    wrench[b, 0] += F0
-    wrench[b, 1] += F1
-    wrench[b, 2] += F2
-    wrench[b, 3] += local[i, 0, 0] * m0 + local[i, 0, 1] * m1 + local[i, 0, 2] * m2 + p1 * F2 - p2 * F1
-    wrench[b, 4] += local[i, 1, 0] * m0 + local[i, 1, 1] * m1 + local[i, 1, 2] * m2 + p2 * F0 - p0 * F2
-    wrench[b, 5] += local[i, 2, 0] * m0 + local[i, 2, 1] * m1 + local[i, 2, 2] * m2 + p0 * F1 - p1 * F0
-
-
 @numba.njit(cache=True)
 def project_point_loads(table, modal_index, motion, density, added, moving_only, wrench,
                         added_body, force, added_modal):
@@ -158,9 +140,6 @@ def project_point_loads(table, modal_index, motion, density, added, moving_only,
         b = body[i]
         w = weight[i]
         ne = modal_index[b, 0]
-        if ne == 0 and moving_only:
-            _fixed_wrench_onto(i, b, w, local_all, density, wrench)
-            continue
         local = local_all[i]
         for r in range(6):
             total = density[i, r]
@@ -171,6 +150,8 @@ def project_point_loads(table, modal_index, motion, density, added, moving_only,
         Ad_inv_transpose_wrench_into(local, load, body_load)
         for r in range(6):
             wrench[b, r] += body_load[r]
+        if ne == 0 and moving_only:
+            continue
         M = added[i]
         inertia_in_frame_into(local, M, block, rotated)
         for r in range(6):
