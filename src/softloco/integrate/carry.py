@@ -17,8 +17,7 @@ S_ERROR_OLD = 3     # Radau: error norm of the previous step (NaN: none)
 S_STEP_PREV = 4     # Radau: size of the last accepted step (for the Newton starting guess), s
 S_VALUE = 5         # the offending value when a run diverged
 S_MAX_ENERGY = 6    # energy limit in force, J (settings.max_energy, or set from E(0))
-S_CONTRACTION = 7   # Radau: theta / (1 - theta) of the last Newton iteration (theta its rate)
-N_SCALARS = 8
+N_SCALARS = 7
 
 # counters (int64)
 C_STEPS = 0         # accepted steps
@@ -49,7 +48,7 @@ class Carry(NamedTuple):
     anchor : (4, 4)     base pose at the current time (the chart origin).
     y : (n,)            state vector in the chart (``theta = y[:6]`` is zero between steps).
     f : (n,)            dy/dt at (t, y).
-    scalars : (8,)      ``S_*`` entries.
+    scalars : (7,)      ``S_*`` entries.
     counters : (11,)    ``C_*`` entries, int64.
     jac : (n, n)        Radau: Jacobian of the right-hand side ((1, 1) for explicit methods).
     sol : (n, 3)        Radau: collocation polynomial of the last step, ``y(t + x h) - y(t) =
@@ -91,7 +90,6 @@ def new_carry(n, implicit):
     m = n if implicit else 1
     scalars = np.zeros(N_SCALARS)
     scalars[S_STEP_OLD] = scalars[S_ERROR_OLD] = np.nan
-    scalars[S_CONTRACTION] = 1.0
     return Carry(np.eye(4), np.zeros(n), np.zeros(n), scalars,
                  np.zeros(N_COUNTERS, dtype=np.int64), np.zeros((m, m)), np.zeros((n, 3)))
 

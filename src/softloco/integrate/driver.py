@@ -279,7 +279,7 @@ def _solve_stages(system, settings, carry, work, h, Z, scale, newton_tol):
             radau.factor_newton_matrices(carry.jac, system.nq, h, work, counters)
         converged, iterations, rate = radau.solve_collocation(
             system, carry.scalars[S_TIME], carry.anchor, carry.y, h, Z, scale,
-            newton_tol, carry.jac, carry.scalars, work, counters)
+            newton_tol, carry.jac, work, counters)
         if converged or counters[C_JAC_CURRENT] == 1:
             return converged, iterations, rate
         radau.jacobian(system, carry.scalars[S_TIME], carry.anchor, carry.y,

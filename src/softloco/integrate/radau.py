@@ -1,9 +1,7 @@
 """Compiled Radau IIA (order 5) for stiff systems: Jacobian, simplified Newton, one step.
 
 The algorithm is Hairer and Wanner's RADAU5 (*Solving ODEs II*, Sec. IV.8) as SciPy's ``Radau``
-writes it, compiled, with RADAU5's own test of the first Newton iteration (the contraction of
-earlier steps' iterations carried over, so a step can converge in one iteration: SciPy's needs
-two), and with two changes for the Lie-group state:
+writes it, compiled, with two changes for the Lie-group state:
 
 * every step starts in the chart of its initial pose (theta = 0), so the Newton starting guess
   extrapolated from the last step's collocation polynomial is shifted by that polynomial's end
@@ -26,7 +24,6 @@ from softloco.integrate.carry import (
     C_NFEV,
     C_NJEV,
     C_NLU,
-    S_CONTRACTION,
 )
 from softloco.integrate.explicit import rms_norm
 from softloco.integrate.linalg import lu_factor, lu_solve
@@ -191,14 +188,9 @@ def starting_guess(sol, have_sol, h, h_prev, Z):
 
 
 @numba.njit(cache=True, inline="always")
-def solve_collocation(system, t, anchor, y, h, Z, scale, tol, jac, scalars, work, counters):
+def solve_collocation(system, t, anchor, y, h, Z, scale, tol, jac, work, counters):
     """Simplified Newton iteration on the collocation system (Z (3, n) updated in place), with
     the Jacobian ``jac`` (n, n) whose Newton matrices ``work`` holds factored.
-
-    Convergence is declared, as in Hairer and Wanner's RADAU5, once ``kappa ||dW|| < tol``,
-    kappa = theta / (1 - theta) from the rate theta of this iteration or, at the first
-    iteration, from the last one of earlier steps (``scalars[S_CONTRACTION]``, raised to 0.8,
-    updated here): a good starting guess converges in one iteration.
 
     Returns (converged, iterations, rate of convergence or NaN).
     """
@@ -210,7 +202,6 @@ def solve_collocation(system, t, anchor, y, h, Z, scale, tol, jac, scalars, work
     f_complex = np.empty(n, dtype=np.complex128)
     mu_real = RADAU_MU_REAL / h
     mu_complex = RADAU_MU_COMPLEX / h
-    contraction = max(scalars[S_CONTRACTION], _EPS) ** 0.8
     dw_norm_old, rate = math.nan, math.nan
     for k in range(NEWTON_MAXITER):
         for i in range(3):
@@ -241,15 +232,12 @@ def solve_collocation(system, t, anchor, y, h, Z, scale, tol, jac, scalars, work
         if not math.isnan(rate) and (
                 rate >= 1.0 or rate ** (NEWTON_MAXITER - k) / (1.0 - rate) * dw_norm > tol):
             return False, k + 1, rate
-        if not math.isnan(rate):
-            contraction = rate / (1.0 - rate)
-            scalars[S_CONTRACTION] = contraction
         for r in range(n):
             W[0, r] += f_real[r]
             W[1, r] += f_complex[r].real
             W[2, r] += f_complex[r].imag
         Z[:, :] = RADAU_T @ W
-        if contraction * dw_norm < tol:
+        if dw_norm == 0.0 or (not math.isnan(rate) and rate / (1.0 - rate) * dw_norm < tol):
             return True, k + 1, rate
         dw_norm_old = dw_norm
     return False, NEWTON_MAXITER, rate
@@ -260,9 +248,11 @@ def newton_tolerance(rtol):
     """Stopping tolerance ``kappa`` of the Newton iteration in the step's error norm (the norm
     in which an accepted step's error estimate is below 1): SciPy's ``min(0.03, sqrt(rtol))``,
     never below 10 eps / rtol. (A looser 0.03 at every rtol, inside Hairer and Wanner's range
-    of 0.01-0.1, halved the dead fish's evaluations at rtol 1e-5 but moved its centre line 77
-    times further from a run at rtol 1e-7: its stage errors then exceed the truncation errors,
-    which the error estimate bounds very conservatively there.)"""
+    of 0.01-0.1, with RADAU5's test of the first iteration, halved the dead fish's evaluations
+    at rtol 1e-5 but moved its centre line 77 times further from a run at rtol 1e-7: its stage
+    errors then exceed the truncation errors, which the error estimate bounds very
+    conservatively there. RADAU5's first-iteration test alone gained 3.5 % of the fish's
+    evaluations, and cost the eel 15 times its accuracy.)"""
     return max(10.0 * _EPS / rtol, min(0.03, math.sqrt(rtol)))
 
 
