@@ -65,8 +65,14 @@ class Carry(NamedTuple):
 
 
 class Workspace(NamedTuple):
-    """Radau's Newton matrices: ``mu_real / h I - J`` and ``mu_complex / h I - J`` factored.
+    """Radau's Newton matrices ``gamma I - J`` (``gamma = mu_real / h`` and ``mu_complex / h``)
+    factored by blocks (:func:`softloco.integrate.radau.factor_newton_matrices`): the LU factors
+    of the Schur complement on the m = n - 6 - nq velocity rows, and the inverse of the 6 x 6
+    base-rotation block.
 
+    lu_real, lu_complex : (m, m)            float64 / complex128 LU factors.
+    pivots_real, pivots_complex : (m,)      int64 row swaps.
+    block_real, block_complex : (6, 6)      ``(gamma I - J[:6, :6])^-1``.
     valid : (1,) int64  1 while the factors match the current Jacobian and step.
     """
 
@@ -74,6 +80,8 @@ class Workspace(NamedTuple):
     pivots_real: np.ndarray
     lu_complex: np.ndarray
     pivots_complex: np.ndarray
+    block_real: np.ndarray
+    block_complex: np.ndarray
     valid: np.ndarray
 
 
@@ -86,9 +94,11 @@ def new_carry(n, implicit):
                  np.zeros(N_COUNTERS, dtype=np.int64), np.zeros((m, m)), np.zeros((n, 3)))
 
 
-def new_workspace(n, implicit):
-    """A :class:`Workspace` with no valid factors (sized (1, 1) for explicit methods)."""
-    m = n if implicit else 1
+def new_workspace(n, nq, implicit):
+    """A :class:`Workspace` with no valid factors for a state of size n with nq joint
+    coordinates (sized (1, 1) for explicit methods)."""
+    m = n - 6 - nq if implicit else 1
     return Workspace(np.zeros((m, m)), np.zeros(m, dtype=np.int64),
                      np.zeros((m, m), dtype=np.complex128), np.zeros(m, dtype=np.int64),
+                     np.zeros((6, 6)), np.zeros((6, 6), dtype=np.complex128),
                      np.zeros(1, dtype=np.int64))
