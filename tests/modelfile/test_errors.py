@@ -180,7 +180,9 @@ CASES |= {f"controller: {name}": _controller_mistake(*case) for name, case in {
                                      ["[motions] torso.target_pose.rotation",
                                       "must be a rotation matrix"]),
     "on a body that is not the base": ("torso = { kind", "tail = { kind",
-                                       ["[motions] tail", "motions = 'tail'"]),
+                                       ["[motions] tail", "motions = 'tail'",
+                                        "a motion controller (WingbeatControl) is keyed by "
+                                        "the reference body 'torso'"]),
 }.items()}
 
 

@@ -706,6 +706,10 @@ def _motion_laws(model, key, laws, field):
             raise field_error(ModelError, field, [law.describe() for law in _as_list(laws)],
                               "two whole-beam laws drive the same strain component")
         return pairs
+    if isinstance(laws, MotionController):
+        raise field_error(ModelError, "motions", key, f"a motion controller "
+                          f"({type(laws).__name__}) is keyed by the reference body "
+                          f"{model.body_names[0]!r}, whose motion it controls")
     return [(dof, laws) for dof in _coordinates(
         model, key, "motions", f", or a geometrically exact beam {list(model.beams)} with a "
         f"whole-beam law")]
