@@ -650,6 +650,19 @@ def base_acceleration_pass(ws, base_imposed, base_acceleration_imposed):
             ws.body_wrench[0, r] = 0.0
 
 
+@numba.njit(cache=True, inline="always")
+def _imposed_torques(S, K, C, q, dq, f, s, d, tau):
+    """Eq. 70: the torques ``tau[s:s+d] = S^T f + K q + C dq`` of a joint whose motion is
+    imposed, ``f`` (6,) the wrench its body transmits (world axes, about its origin); the
+    actuator supplies what the spring-damper does not."""
+    for k in range(d):
+        tau[s + k] = 0.0
+        for r in range(6):
+            tau[s + k] += S[s + k, r] * f[r]
+        for b in range(d):
+            tau[s + k] += K[s + k, b] * q[s + b] + C[s + k, b] * dq[s + b]
+
+
 @numba.njit(cache=True)
 def acceleration_pass(model, ws, q, dq, imposed, ddq_imposed, tau_imposed, full_outputs):
     """Second forward recursion (eqs. 69-73), root to leaf: body accelerations ``A``, the free
@@ -691,12 +704,7 @@ def acceleration_pass(model, ws, q, dq, imposed, ddq_imposed, tau_imposed, full_
                 for r in range(6):
                     f[r] += pA[j, r]
             if imposed_torque:
-                for k in range(d):                                          # eq. 70
-                    tau[s + k] = 0.0
-                    for r in range(6):
-                        tau[s + k] += S[s + k, r] * f[r]
-                    for b in range(d):   # the actuator supplies what the spring-damper does not
-                        tau[s + k] += K[s + k, b] * q[s + b] + C[s + k, b] * dq[s + b]
+                _imposed_torques(S, K, C, q, dq, f, s, d, tau)
             if full_outputs:
                 _unrotate_twist_into(poses[j], f, body_wrench[j])
         if full_outputs or j == 0:
@@ -756,14 +764,7 @@ def inverse_pass(model, ws, q, dq, ddq_imposed, base_acceleration_imposed, full_
         if full_outputs and j > 0:
             _unrotate_twist_into(poses[j], A[j], body_acceleration[j])
     for j in range(parent.shape[0] - 1, 0, -1):
-        d, s = joint_dof[j], v_start[j]
-        for k in range(d):                                                  # eq. 70
-            value = 0.0
-            for r in range(6):
-                value += S[s + k, r] * pA[j, r]
-            for b in range(d):   # the actuator supplies what the spring-damper does not
-                value += K[s + k, b] * q[s + b] + C[s + k, b] * dq[s + b]
-            tau[s + k] = value
+        _imposed_torques(S, K, C, q, dq, pA[j], v_start[j], joint_dof[j], tau)
         if full_outputs:
             _unrotate_twist_into(poses[j], pA[j], body_wrench[j])
         _arm_into(poses, j, parent[j], arm)
