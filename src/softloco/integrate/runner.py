@@ -339,6 +339,7 @@ def run_system(model, compiled, point_loads, python_loads, fixed_base):
                      new_point_motion(points), new_point_scratch(points.body.shape[0]),
                      compiled.table, compiled.imposed, bool(fixed_base),
                      len(compiled.python_laws), bool(python_loads or compiled.python_torques),
+                     bool(python_loads or np.any(point_loads.added != 0.0)),
                      model.nq, model.nv, compiled.controller_states)
 
 

@@ -84,6 +84,10 @@ class RunSystem(NamedTuple):
     fixed_base : bool       True: d eta_0/dt = 0 (a clamp, or a uniformly moving base).
     python_laws : int       number of :class:`UserMotion` laws (evaluated in Python).
     python_forces : bool    True if loads or :class:`UserTorque` laws must be called.
+    added_inertia : bool    True if a load may add inertia (a point load with a nonzero added
+                            inertia density, or a Python load); False: the dynamics get an
+                            empty added inertia and skip its terms (about 5 us per evaluation
+                            for 20 bodies).
     nq, nv : int            joint coordinate and velocity counts.
     nc : int                controller state count (the last block of the state vector).
     """
@@ -101,6 +105,7 @@ class RunSystem(NamedTuple):
     fixed_base: bool
     python_laws: int
     python_forces: bool
+    added_inertia: bool
     nq: int
     nv: int
     nc: int
@@ -256,17 +261,7 @@ def _loads(system, t, base_pose, base_twist, q, dq, tau):
         _add_into(wrench, python_wrench)
         _add_into(added, python_added)
         _add_into(modal, python_modal)
-    return wrench, added if _nonzero(added) else added[:0], modal
-
-
-@numba.njit(cache=True, inline="always")
-def _nonzero(array):
-    """True if any entry of ``array`` is not zero (the dynamics skip an empty added inertia:
-    about 5 us per evaluation for 20 bodies)."""
-    for value in array.ravel():
-        if value != 0.0:
-            return True
-    return False
+    return wrench, added if system.added_inertia else added[:0], modal
 
 
 def _with_base_control(control, base_pose, base_twist, z, z_rate, wrench, tau, nb):
