@@ -49,3 +49,12 @@ def test_base_pd_joints_are_a_table_of_weights():
     control = read(text).torques["torso"]
     assert isinstance(control, BasePD)
     np.testing.assert_array_equal(control.joints["arm"], [0, 0, 0, 0, 0, -1])
+
+
+def test_none_in_a_law_array_leaves_that_entry_out():
+    """TOML has no null: "none" in the target's array is Python's None (no law, no state), as
+    the default (a climb on z alone)."""
+    spec = read(controlled("kd = 0.1,", 'kd = 0.1, target_position = ["none", "none", { kind = '
+                           '"Tabulated", times = [0, 1], values = [0, 0.1] }],'))
+    x, y, z = spec.motions["torso"].target_position
+    assert x is None and y is None and isinstance(z, Tabulated)

@@ -40,6 +40,8 @@ from softloco.model.inertia import RigidInertia
 from softloco.state import State
 
 FORMAT = "softloco-model 1"
+#: TOML has no null: in a law's array, this string stands for None (no law on that entry)
+NONE = "none"
 
 
 @dataclass(frozen=True)
@@ -339,17 +341,17 @@ class Reader:
 
     def argument(self, value, table, key, parameter, context=None, enclosing=None):
         """A constructor argument: nested objects built (a placement for ``frame``; in a law,
-        a law; else the object of the parameter's family, or a profile), a named flow for
-        ``flow``, other values as they are; ``enclosing`` is the family of the object whose
-        argument it is."""
+        a law, and in a law's array the string :data:`NONE` for Python's None; else the object
+        of the parameter's family, or a profile), a named flow for ``flow``, other values as
+        they are; ``enclosing`` is the family of the object whose argument it is."""
         if parameter == "flow" and isinstance(value, str):
             if value not in self.flows:
                 raise self.error(table, key, value,
                                  f"no [flows.{value}] table{_suggestion(value, self.flows)}")
             return self.flows[value]
         if enclosing == "law" and isinstance(value, list):   # laws among numbers (a target)
-            return [self.construct(item, "law", table, f"{key}[{k}]")
-                    if isinstance(item, dict) else item for k, item in enumerate(value)]
+            return [self.construct(item, "law", table, f"{key}[{k}]") if isinstance(item, dict)
+                    else None if item == NONE else item for k, item in enumerate(value)]
         if not isinstance(value, dict) or (enclosing == "law" and parameter in LAW_MAPPINGS):
             return value
         if parameter in POSE_PARAMETERS:
