@@ -229,6 +229,8 @@ def test_pid_integral_rejects_a_constant_torque_as_the_linear_closed_form():
                             [0.1, 0.0, 0.0], trajectory.time)
     assert np.abs(trajectory.q[:, 0] - exact[:, 0]).max() < 1e-10
     assert np.abs(trajectory.dq[:, 0] - exact[:, 1]).max() < 1e-9
+    assert trajectory.controller_names == ("link.integral",)
+    assert np.abs(trajectory.controller_state[:, 0] - exact[:, 2]).max() < 1e-11
 
 
 def test_saturated_pid_does_not_wind_up():
@@ -263,6 +265,8 @@ def test_rate_limited_pd_slews_at_its_rate():
     t = trajectory.time
     assert np.abs(trajectory.joint_torque[:, 0] + rate * t).max() < 1e-10
     assert np.abs(trajectory.q[:, 0] - (q0 - rate * t**3 / (6 * J))).max() < 1e-10
+    assert trajectory.controller_names == ("link.actuator",)
+    assert np.abs(trajectory.controller_state[:, 0] + rate * t).max() < 1e-10
 
 
 MASS, INERTIA = 2.0, (0.03, 0.05, 0.02)
@@ -381,7 +385,7 @@ def test_descriptions_of_the_new_laws_go_into_result_files():
         1.0, 0.1, ki=0.5, joints={"eel.strain[1]": np.ones(6)})})
     text = json.dumps([wave.description, controller.description, field.describe()])
     assert '"coefficients": [1.0, 2.0]' in text and '"eel.strain[1]": [1.0' in text
-    assert controller.controller_states == 6
+    assert controller.controller_names == tuple(f"clamp.integral[{k}]" for k in range(6))
 
 
 def _csv(tmp_path, text):

@@ -9,7 +9,7 @@ import pytest
 
 import softloco
 import softloco.integrate.runner
-from softloco.integrate import Harmonic
+from softloco.integrate import PD, Harmonic
 from softloco.scenarios.floating_chain import floating_chain_model
 from tests.integrate.test_conservation import chain_state
 
@@ -41,6 +41,7 @@ def run(loads=None, rtol=1e-8, **options):
     model = floating_chain_model()
     return softloco.simulate(model, chain_state(model), 1.0, rtol=rtol, samples=51,
                              motions={"left0": Harmonic(0.2, 2.0, ramp=0.5)},
+                             torques={"right1": PD(0.05, 0.01, ki=0.2)},
                              loads=(Drag(),) if loads is None else loads,
                              **options)
 
@@ -52,8 +53,9 @@ def test_write_read_back_and_csv(tmp_path):
     path = trajectory.save(tmp_path / "run.h5")
     back = softloco.load_result(path)
     for name in ("time", "base_pose", "base_twist", "q", "dq", "ddq", "joint_torque",
-                 "body_wrench", "spatial_momentum", "kinetic_energy"):
+                 "body_wrench", "spatial_momentum", "kinetic_energy", "controller_state"):
         assert np.array_equal(getattr(back, name), getattr(trajectory, name)), name
+    assert back.controller_names == trajectory.controller_names == ("right1.integral",)
     assert np.array_equal(back.load_reports["drag_power"], trajectory.load_reports["drag_power"])
     assert back.statistics == trajectory.statistics and back.status == "completed"
     assert back.metadata["integrator"]["method"] == "dop853"
@@ -65,6 +67,8 @@ def test_write_read_back_and_csv(tmp_path):
     assert len(rows) == 52 and "q[left0]" in rows[0] and "kinetic_energy" in rows[0]
     column = rows[0].index("q[left0]")
     assert np.allclose([float(r[column]) for r in rows[1:]], trajectory.q[:, 0])
+    column = rows[0].index("controller_state[right1.integral]")
+    assert np.allclose([float(r[column]) for r in rows[1:]], trajectory.controller_state[:, 0])
 
 
 def test_ctrl_c_returns_what_was_computed_and_resume_matches(tmp_path, monkeypatch):
@@ -79,7 +83,7 @@ def test_ctrl_c_returns_what_was_computed_and_resume_matches(tmp_path, monkeypat
     assert np.array_equal(partial.q, reference.q[:len(partial)])
     resumed = run(loads=(CtrlC(2.0),), output=path, resume=True)
     assert resumed.status == "completed" and len(resumed) == len(reference)
-    for name in ("q", "dq", "base_pose", "joint_torque", "body_wrench"):
+    for name in ("q", "dq", "base_pose", "joint_torque", "body_wrench", "controller_state"):
         assert np.array_equal(getattr(resumed, name), getattr(reference, name)), name
     assert resumed.statistics.steps == reference.statistics.steps
     assert np.array_equal(resumed.load_reports["drag_power"], reference.load_reports["drag_power"])

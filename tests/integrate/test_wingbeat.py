@@ -75,6 +75,10 @@ def test_modulated_stroke_follows_the_servo_of_the_pid_command(case):
     assert np.abs(m).max() > 0.05                     # the modulation is not negligible
     assert trajectory.q[:, 0] == pytest.approx(expected, abs=1e-7)
     assert trajectory.dq[:, 0] == pytest.approx(expected_dot, abs=1e-5)
+    # the servo's states are recorded, named: m_i and m_i' of channel i at servo[2i], [2i+1]
+    assert trajectory.controller_names == tuple(f"base.servo[{k}]" for k in range(12))
+    assert trajectory.controller_state[:, 2 * channel] == pytest.approx(m, abs=1e-7)
+    assert trajectory.controller_state[:, 2 * channel + 1] == pytest.approx(m_dot, abs=1e-5)
 
 
 def test_saturated_command_holds_the_modulation_at_the_limit():

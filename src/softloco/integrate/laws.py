@@ -517,9 +517,9 @@ class CompiledLaws(NamedTuple):
     """What :func:`compile_laws` returns: the arrays, the Python callables and a description.
 
     ``python_laws`` lists the :class:`UserMotion` laws in the order of their ``LAW_PYTHON``
-    index; ``python_torques`` the ``(coordinate, UserTorque)`` pairs; ``controller_states`` is
-    the number of controller states (PID integrals, rate-limited actuators), appended to the
-    state vector.
+    index; ``python_torques`` the ``(coordinate, UserTorque)`` pairs; ``controller_names``
+    names the controller states (PID integrals, rate-limited actuators, servos) appended to the
+    state vector, in their order there (:meth:`_Builder.controller_states`).
     """
 
     table: LawTable
@@ -527,7 +527,23 @@ class CompiledLaws(NamedTuple):
     python_laws: tuple
     python_torques: tuple
     description: dict
-    controller_states: int
+    controller_names: tuple
+
+    @property
+    def controller_states(self):
+        """Number of controller states."""
+        return len(self.controller_names)
+
+
+def coordinate_names(model):
+    """Name of every coordinate of q: ``"joint"``, or ``"joint[k]"`` in a multi-coordinate
+    block (multi-DoF joints, the ``"body.modes"`` block of a modal body)."""
+    names = [None] * model.nq
+    for name in model.joint_names:
+        block = model.joint_slice(name)
+        for k in range(block.start, block.stop):
+            names[k] = name if block.stop - block.start == 1 else f"{name}[{k - block.start}]"
+    return tuple(names)
 
 
 def _coordinates(model, key, field, others=""):
@@ -565,10 +581,11 @@ def _beam_layout(model, key, field):
 class _Builder:
     """Accumulates time laws and torque terms into the arrays of a :class:`LawTable`."""
 
-    def __init__(self):
+    def __init__(self, model):
         self.law_kind, self.law_param, self.starts, self.coefs = [], [], [], []
         self.python_laws, self.python_torques, self.terms = [], [], []
-        self.base_controllers, self.states = [], 0
+        self.base_controllers, self.state_names = [], []
+        self.coordinate_names = coordinate_names(model)
         self._index = {}
 
     def time_law(self, law, field):
@@ -594,6 +611,7 @@ class _Builder:
         return self._index[id(law)]
 
     def torque(self, law, dof, field):
+        name = self.coordinate_names[dof]
         if isinstance(law, TimeLaw):
             law = TorqueProfile(law)
         stateless = (-1, -1)
@@ -605,8 +623,9 @@ class _Builder:
             self.terms.append((TORQUE_PD, dof, (law.kp, law.kd, law.limit, law.ki,
                                                 law.time_constant, law.rate_limit),
                                self.time_law(law.target, field),
-                               (self.controller_states(1, law.ki != 0.0),
-                                self.controller_states(1, law.rate_limit < math.inf))))
+                               (self.controller_states(f"{name}.integral", 1, law.ki != 0.0),
+                                self.controller_states(f"{name}.actuator", 1,
+                                                       law.rate_limit < math.inf))))
         elif isinstance(law, TorqueProfile):
             self.terms.append((TORQUE_PROFILE, dof, (), self.time_law(law.law, field),
                                stateless))
@@ -619,12 +638,20 @@ class _Builder:
         else:
             self.terms.append((TORQUE_CONSTANT, dof, (_finite(law, field),), -1, stateless))
 
-    def controller_states(self, count, needed=True):
-        """Reserve ``count`` controller states if ``needed``; the index of the first, or -1."""
+    def controller_states(self, name, count, needed=True):
+        """Reserve ``count`` controller states called ``name`` (``name[k]`` if ``count`` > 1;
+        ``name#2``... for a second controller of the same name) if ``needed``; the index of
+        the first, or -1."""
         if not needed:
             return -1
-        self.states += count
-        return self.states - count
+        first, taken = len(self.state_names), set(self.state_names)
+        label, copy = name, 1
+        while label in taken or f"{label}[0]" in taken:
+            copy += 1
+            label = f"{name}#{copy}"
+        self.state_names.extend([label] if count == 1 else
+                                [f"{label}[{k}]" for k in range(count)])
+        return first
 
     def base_control(self, nv):
         """The :class:`BaseControl` of the base controllers, None without any."""
@@ -650,8 +677,9 @@ class _Builder:
         if not isinstance(law, BasePD):
             raise field_error(ModelError, field, law, "the reference body takes BasePD "
                               "controllers only (it has no joint coordinates)")
-        states = (self.controller_states(6, law.ki is not None),
-                  self.controller_states(6, law.rate_limit is not None))
+        base = model.body_names[0]
+        states = (self.controller_states(f"{base}.integral", 6, law.ki is not None),
+                  self.controller_states(f"{base}.actuator", 6, law.rate_limit is not None))
         weights = np.zeros((model.nv, 6))
         for key, row in (law.joints or {}).items():
             coordinates = _coordinates(model, key, f"{field} joints")
@@ -764,7 +792,7 @@ def compile_laws(model, motions=None, torques=None):
     :class:`BasePD` (or a list). Returns :class:`CompiledLaws`.
     """
     motions, torques = _as_mapping(motions, "motions"), _as_mapping(torques, "torques")
-    builder = _Builder()
+    builder = _Builder(model)
     motion_law = np.full(model.nv, -1, dtype=np.int64)
     description = {"motions": {}, "torques": {}}
     base, controller = model.body_names[0], None
@@ -800,7 +828,7 @@ def compile_laws(model, motions=None, torques=None):
         model, builder, motion_law, f"motions[{base!r}]")
     return CompiledLaws(builder.table(motion_law, motion_control), imposed,
                         tuple(builder.python_laws), tuple(builder.python_torques), description,
-                        builder.states)
+                        tuple(builder.state_names))
 
 
 def evaluate_python_laws(laws, t):

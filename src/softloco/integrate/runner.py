@@ -42,7 +42,7 @@ from softloco.integrate.carry import (
     new_workspace,
 )
 from softloco.integrate.driver import Records, Samples, Settings, advance, new_records
-from softloco.integrate.laws import compile_laws
+from softloco.integrate.laws import compile_laws, coordinate_names
 from softloco.integrate.system import (
     Q_START,
     PythonInputs,
@@ -140,9 +140,9 @@ def _settings(model, system, duration, method, rtol, atol, dt, adaptive, max_ste
         _positive(max_strain, "max_strain", allow_inf=True), strain_length)
 
 
-def _component_name(model, index):
+def _component_name(model, controller_names, index):
     """Name of state component ``index``: theta[k], base_twist[k], q[coord], dq[coord] or a
-    controller state (a PID integral)."""
+    controller state (``controller_names``, as :attr:`CompiledLaws.controller_names`)."""
     names = coordinate_names(model)
     if index < 6:
         return f"base pose chart theta[{index}]"
@@ -150,24 +150,15 @@ def _component_name(model, index):
         return f"base_twist[{index - 6}]"
     k = index - Q_START
     if k >= model.nq + model.nv:
-        return f"controller state {k - model.nq - model.nv} (a PID integral)"
+        return f"controller state {controller_names[k - model.nq - model.nv]}"
     return f"q[{names[k]}]" if k < model.nq else f"dq[{names[k - model.nq]}]"
 
 
-def coordinate_names(model):
-    """Name of every coordinate of q: ``"joint"``, or ``"joint[k]"`` in a multi-coordinate
-    block (multi-DoF joints, the ``"body.modes"`` block of a modal body)."""
-    names = [None] * model.nq
-    for name in model.joint_names:
-        block = model.joint_slice(name)
-        for k in range(block.start, block.stop):
-            names[k] = name if block.stop - block.start == 1 else f"{name}[{k - block.start}]"
-    return tuple(names)
-
-
-def _divergence_reason(model, settings, status, detail, value):
+def _divergence_reason(run, status, detail, value):
+    model, settings = run.model, run.settings
     if status == STATUS_NONFINITE:
-        where = _component_name(model, detail) if detail >= 0 else "the state"
+        where = (_component_name(model, run.controller_names, detail) if detail >= 0
+                 else "the state")
         return "non-finite state", f"{where} became non-finite (NaN or inf)"
     if status == STATUS_STEP_SIZE:
         return "step size", (f"the step size fell to {value:.3g} s (min_step "
@@ -181,7 +172,8 @@ def _divergence_reason(model, settings, status, detail, value):
         length = settings.strain_length[k]
         scaled = ("" if length == 1.0
                   else f" (times its node length {length:.4g} m: {abs(value) * length:.6g})")
-        return "strain", (f"{_component_name(model, detail)} = {value:.6g}{scaled} exceeds "
+        return "strain", (f"{_component_name(model, run.controller_names, detail)} = "
+                          f"{value:.6g}{scaled} exceeds "
                           f"max_strain = {settings.max_strain:g}")
     return "Newton iteration", (f"the Newton iteration did not converge at the fixed step "
                                 f"{value:.3g} s")
@@ -267,8 +259,9 @@ class _Run:
     """The state of one call of :func:`simulate` (Python side)."""
 
     def __init__(self, model, system, python, loads, point_rows, settings, sample_times,
-                 metadata, fingerprint):
+                 metadata, fingerprint, controller_names):
         self.model, self.system, self.python, self.settings = model, system, python, settings
+        self.controller_names = controller_names
         self.reporting = [load for load in loads if hasattr(load, "report")]
         self.point_rows = point_rows         # the compiled loads' rows (to name flow errors)
         self.metadata, self.fingerprint = metadata, fingerprint
@@ -321,10 +314,12 @@ class _Run:
         series = {name: getattr(r, name)[:k].copy() for name in Records._fields}
         return Trajectory(
             time=self.samples.times[:k].copy(), base_pose=self.samples.pose[:k].copy(),
-            base_twist=self.samples.y[:k, 6:12].copy(), **series, load_reports=reports,
-            statistics=statistics, status=status, message=message, metadata=self.metadata,
-            body_names=self.model.body_names, coordinate_names=coordinate_names(self.model),
-            model=self.model)
+            base_twist=self.samples.y[:k, 6:12].copy(), **series,
+            controller_state=self.samples.y[:k, Q_START + self.model.nq + self.model.nv:].copy(),
+            load_reports=reports, statistics=statistics, status=status, message=message,
+            metadata=self.metadata, body_names=self.model.body_names,
+            coordinate_names=coordinate_names(self.model),
+            controller_names=self.controller_names, model=self.model)
 
 
 def run_system(model, compiled, point_loads, python_loads, fixed_base):
@@ -451,7 +446,8 @@ def simulate(model, initial_state, duration, *, method="dop853", rtol=1e-6, atol
                                fixed_base, loads)
     metadata = _metadata(model, compiled, initial_state, duration, times, settings, method,
                          fixed_base, loads, fingerprint)
-    run = _Run(model, system, python, loads, point_rows, settings, times, metadata, fingerprint)
+    run = _Run(model, system, python, loads, point_rows, settings, times, metadata, fingerprint,
+               compiled.controller_names)
     if resume:
         _restore(run, output)
     else:
@@ -593,8 +589,7 @@ def _finish(run, output, interrupted):
     elif status == STATUS_RUNNING and interrupted:
         trajectory = run.trajectory("interrupted", f"interrupted (Ctrl-C) at t = {t:.9g} s")
     else:
-        quantity, reason = _divergence_reason(run.model, run.settings, status,
-                                              int(carry.counters[C_DETAIL]),
+        quantity, reason = _divergence_reason(run, status, int(carry.counters[C_DETAIL]),
                                               float(carry.scalars[S_VALUE]))
         kept = run.reported
         last = run.samples.times[kept - 1] if kept else math.nan

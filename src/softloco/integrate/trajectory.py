@@ -43,6 +43,12 @@ SERIES = {
     "kinetic_energy": ("J", "(ns,)"),
     "potential_energy": ("J", "(ns,) gravity, relative to the world origin"),
     "elastic_energy": ("J", "(ns,) joints' passive springs 1/2 q^T K q and modes 1/2 r^T K r"),
+    "controller_state": ("per state", "(ns, nc) controller states, named by controller_names: "
+                                      "'<coordinate>.integral' (integral of the error, rad s "
+                                      "or m s), '<coordinate>.actuator' (the lagged torque, N m "
+                                      "or N), '<base>.integral[k]', '<base>.actuator[k]' (a "
+                                      "BasePD), '<base>.servo[2i]' and '[2i+1]' (a "
+                                      "WingbeatControl's modulation m_i, rad, and its rate)"),
 }
 
 
@@ -52,10 +58,11 @@ class Trajectory:
     ``load_reports`` ({name: (ns, ...) array} from the loads' ``report``), ``statistics``
     (:class:`Statistics`), ``status`` ("completed", "interrupted" or "diverged"), ``message``,
     ``metadata`` (a JSON-serialisable dict: model, parameters, integrator, softloco version),
-    ``body_names`` and ``coordinate_names`` (one per joint coordinate, ``"joint"`` or
-    ``"joint[k]"``), and ``model``, the :class:`~softloco.Model` of the run (rebuilt by
-    ``load_result`` from the description the result file stores; None when it has none), for
-    the readouts (``beam_shape_series(trajectory.model, trajectory, "tail")``).
+    ``body_names``, ``coordinate_names`` (one per joint coordinate, ``"joint"`` or
+    ``"joint[k]"``), ``controller_names`` (one per controller state), and ``model``, the
+    :class:`~softloco.Model` of the run (rebuilt by ``load_result`` from the description the
+    result file stores; None when it has none), for the readouts
+    (``beam_shape_series(trajectory.model, trajectory, "tail")``).
 
     A run that stopped early holds the samples computed up to the stop. ``print(trajectory)``
     shows a short summary, not the arrays.
@@ -74,6 +81,7 @@ class Trajectory:
     kinetic_energy: np.ndarray
     potential_energy: np.ndarray
     elastic_energy: np.ndarray
+    controller_state: np.ndarray
     load_reports: dict = field(default_factory=dict)
     statistics: Statistics = field(default_factory=Statistics)
     status: str = "completed"
@@ -81,6 +89,7 @@ class Trajectory:
     metadata: dict = field(default_factory=dict)
     body_names: tuple = ()
     coordinate_names: tuple = ()
+    controller_names: tuple = ()
     model: object = None
 
     def __len__(self):
@@ -148,6 +157,8 @@ def _component_labels(name, shape, trajectory):
     """Column labels of one series whose per-sample shape is ``shape``."""
     if name in ("q", "dq", "ddq", "joint_torque"):
         return list(trajectory.coordinate_names)
+    if name == "controller_state":
+        return list(trajectory.controller_names)
     if name == "body_wrench":
         return [f"{body}.{c}" for body in trajectory.body_names for c in _WRENCH]
     if name == "base_rotation":

@@ -156,8 +156,9 @@ class WingbeatControl(MotionController):
             laws.append(law)
         position = np.array([-1 if law is None else builder.time_law(law, field)
                              for law in self.target_position], dtype=np.int64)
-        integral = builder.controller_states(6, self.ki is not None)
-        servo = builder.controller_states(12)
+        base = model.body_names[0]
+        integral = builder.controller_states(f"{base}.integral", 6, self.ki is not None)
+        servo = builder.controller_states(f"{base}.servo", 12)
         weights = np.array(list(self.joints.values())).reshape(len(laws), 2, 6)
         return WingbeatTable(
             self.kp, self.kd, np.zeros(6) if self.ki is None else self.ki, self.limit,

@@ -154,6 +154,7 @@ def _write_trajectory(f, trajectory):
         _dataset(reports, name, array)
     _dataset(f, "body_names", _fixed_array(trajectory.body_names))
     _dataset(f, "coordinate_names", _fixed_array(trajectory.coordinate_names))
+    _dataset(f, "controller_names", _fixed_array(trajectory.controller_names))
     statistics = f.create_group("statistics")
     for name in _STATISTICS:
         statistics.attrs[name] = getattr(trajectory.statistics, name)
@@ -314,22 +315,26 @@ def _strings(f, name, path):
     return tuple(_text(value) for value in dataset[()])
 
 
-def _series_shapes(ns, nb, nq):
-    """Shape of each series of :data:`SERIES` for ns samples, nb bodies, nq coordinates."""
+def _series_shapes(ns, nb, nq, nc):
+    """Shape of each series of :data:`SERIES` for ns samples, nb bodies, nq coordinates, nc
+    controller states."""
     return {"time": (ns,), "base_pose": (ns, 4, 4), "base_twist": (ns, 6),
             "base_acceleration": (ns, 6), "q": (ns, nq), "dq": (ns, nq), "ddq": (ns, nq),
             "joint_torque": (ns, nq), "body_wrench": (ns, nb, 6), "spatial_momentum": (ns, 6),
-            "kinetic_energy": (ns,), "potential_energy": (ns,), "elastic_energy": (ns,)}
+            "kinetic_energy": (ns,), "potential_energy": (ns,), "elastic_energy": (ns,),
+            "controller_state": (ns, nc)}
 
 
-def _float_datasets(f, path, body_names, coordinate_names):
-    """The series and load-report datasets, their layout, dtypes and total size checked."""
+def _float_datasets(f, path, body_names, coordinate_names, controller_names):
+    """The series and load-report datasets, their layout, dtypes and total size checked (a
+    file without controller states, of a version that did not record them: an empty one)."""
     series = _item(f, "series", h5py.Group, path)
     reports = _item(f, "load_reports", h5py.Group, path)
     time = _item(series, "time", h5py.Dataset, path)
     ns = time.shape[0] if time.ndim == 1 else -1
-    expected = _series_shapes(ns, len(body_names), len(coordinate_names))
-    datasets = {name: _item(series, name, h5py.Dataset, path) for name in SERIES}
+    expected = _series_shapes(ns, len(body_names), len(coordinate_names), len(controller_names))
+    datasets = {name: _item(series, name, h5py.Dataset, path) for name in SERIES
+                if name != "controller_state" or name in series}
     for name, dataset in datasets.items():
         if dataset.shape != expected[name]:
             raise _fail(path, f"series {name!r} has shape {dataset.shape}, expected "
@@ -381,7 +386,9 @@ def load_result(path, model=True):
         _check_links(f, path)
         body_names = _strings(f, "body_names", path)
         coordinate_names = _strings(f, "coordinate_names", path)
-        datasets = _float_datasets(f, path, body_names, coordinate_names)
+        controller_names = _strings(f, "controller_names", path) if "controller_names" in f \
+            else ()
+        datasets = _float_datasets(f, path, body_names, coordinate_names, controller_names)
         status, message, statistics = _attributes(f, path)
         metadata = _item(f, "metadata", h5py.Dataset, path)
         if metadata.shape != () or h5py.check_string_dtype(metadata.dtype) is None:
@@ -394,13 +401,14 @@ def load_result(path, model=True):
         bad = [name for name, array in arrays.items() if not np.all(np.isfinite(array))]
         if bad:     # a run keeps only the finite samples before a divergence
             raise _fail(path, f"{bad} hold non-finite values (a corrupt file)")
+        arrays.setdefault("controller_state", np.zeros((len(arrays["time"]), 0)))
         return Trajectory(
             **{name: arrays[name] for name in SERIES},
             load_reports={name.split("/", 1)[1]: array for name, array in arrays.items()
                           if name.startswith("load_reports/")},
             statistics=statistics, status=status, message=message, metadata=metadata,
             body_names=body_names, coordinate_names=coordinate_names,
-            model=_model(metadata, path) if model else None)
+            controller_names=controller_names, model=_model(metadata, path) if model else None)
 
 
 def read_checkpoint(path, run):
@@ -437,5 +445,10 @@ def read_checkpoint(path, run):
         getattr(run.records, name)[:k] = getattr(trajectory, name)
     run.samples.pose[:k] = trajectory.base_pose
     run.samples.y[:k, 6:12] = trajectory.base_twist
+    if trajectory.controller_names != run.controller_names:
+        raise _fail(path, f"the checkpoint's controller states {trajectory.controller_names} "
+                          f"are not this run's {run.controller_names}")
+    run.samples.y[:k, run.samples.y.shape[1] - len(run.controller_names):] = \
+        trajectory.controller_state
     run.reports = {name: list(array) for name, array in trajectory.load_reports.items()}
     run.reported = k
