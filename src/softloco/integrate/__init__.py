@@ -29,8 +29,9 @@ from softloco.integrate.laws import (
     TorqueProfile,
     UserMotion,
     UserTorque,
+    coordinate_names,
 )
-from softloco.integrate.runner import DivergenceError, coordinate_names, simulate
+from softloco.integrate.runner import DivergenceError, simulate
 from softloco.integrate.trajectory import Statistics, Trajectory
 from softloco.integrate.wingbeat import WingbeatControl
 
