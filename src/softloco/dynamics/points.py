@@ -45,6 +45,11 @@ class PointMotion(NamedTuple):
     bias : (np, 6)          c_i, velocity part of the acceleration, point frame (zero on rigid
                             bodies and beam segments).
     jacobian : (np, 6, NE)  J_i, point twist per unit modal velocity (modal points; zeros else).
+    shares : (np,) int64    1 where point i sits on the body of point i - 1 with the same
+                            rotation in its frame (``local[i, :3, :3] == local[i - 1, :3, :3]``,
+                            as the 6 Gauss points of a beam segment or the sections of a rigid
+                            elongated body): fixed on that body, point i has the rotation and
+                            angular velocity of point i - 1 (constant, set with ``local``).
     """
 
     pose: np.ndarray
@@ -52,34 +57,49 @@ class PointMotion(NamedTuple):
     twist: np.ndarray
     bias: np.ndarray
     jacobian: np.ndarray
+    shares: np.ndarray
 
 
 def new_point_motion(table):
     """A :class:`PointMotion` sized for the :class:`~softloco.model.points.PointTable`, its
     ``local`` poses those of the points at rest (constant for points fixed on a body)."""
     n, NE = table.body.shape[0], table.shapes.shape[3]
-    return PointMotion(np.zeros((n, 4, 4)), table.placement.copy(), np.zeros((n, 6)),
-                       np.zeros((n, 6)), np.zeros((n, 6, NE)))
+    local = table.placement.copy()
+    shares = np.zeros(n, dtype=np.int64)
+    if n > 1:
+        same_rotation = np.all(local[1:, :3, :3] == local[:-1, :3, :3], axis=(1, 2))
+        shares[1:] = (table.body[1:] == table.body[:-1]) & same_rotation
+    return PointMotion(np.zeros((n, 4, 4)), local, np.zeros((n, 6)), np.zeros((n, 6)),
+                       np.zeros((n, 6, NE)), shares)
 
 
 @numba.njit(cache=True, inline="always")
-def _fixed_point_into(i, b, local, body_poses, body_twists, pose, twist):
+def _fixed_point_into(i, b, shares, local, body_poses, body_twists, pose, twist):
     """Pose ``pose[i] = g_b h_i`` and twist ``twist[i] = Ad(h_i)^-1 eta_b`` = (R^T (v - p x w),
     R^T w) of point i fixed on body b, ``h_i = local[i]`` = (R, p): whole arrays and indices,
-    numbers inside (a per-point view costs a reference count in the loop)."""
+    numbers inside (a per-point view costs a reference count in the loop). Where ``shares[i]``
+    (:class:`PointMotion`), the rotation of ``pose[i]`` and R^T w are copied from point i - 1,
+    which computed them from the same numbers in the same order."""
     v0, v1, v2 = body_twists[b, 0], body_twists[b, 1], body_twists[b, 2]
     w0, w1, w2 = body_twists[b, 3], body_twists[b, 4], body_twists[b, 5]
     p0, p1, p2 = local[i, 0, 3], local[i, 1, 3], local[i, 2, 3]
     v0, v1, v2 = v0 - (p1 * w2 - p2 * w1), v1 - (p2 * w0 - p0 * w2), v2 - (p0 * w1 - p1 * w0)
+    shared = shares[i] != 0
     for r in range(3):
         twist[i, r] = local[i, 0, r] * v0 + local[i, 1, r] * v1 + local[i, 2, r] * v2
+        pose[i, r, 3] = (body_poses[b, r, 0] * p0 + body_poses[b, r, 1] * p1
+                         + body_poses[b, r, 2] * p2) + body_poses[b, r, 3]
+        pose[i, 3, r] = 0.0
+        if shared:
+            twist[i, 3 + r] = twist[i - 1, 3 + r]
+            for col in range(3):
+                pose[i, r, col] = pose[i - 1, r, col]
+            continue
         twist[i, 3 + r] = local[i, 0, r] * w0 + local[i, 1, r] * w1 + local[i, 2, r] * w2
-        for col in range(4):
+        for col in range(3):
             pose[i, r, col] = (body_poses[b, r, 0] * local[i, 0, col]
                                + body_poses[b, r, 1] * local[i, 1, col]
                                + body_poses[b, r, 2] * local[i, 2, col])
-        pose[i, r, 3] += body_poses[b, r, 3]
-        pose[i, 3, r] = 0.0
     pose[i, 3, 3] = 1.0
 
 
@@ -92,8 +112,7 @@ def point_kinematics(table, modal_index, body_poses, body_twists, q, dq, motion)
     are set there once."""
     # the fields are read once: a NamedTuple field read in a loop costs a reference count
     body, abscissa, shapes = table.body, table.abscissa, table.shapes
-    pose, local, twist, bias, jacobian = (motion.pose, motion.local, motion.twist, motion.bias,
-                                          motion.jacobian)
+    pose, local, twist, bias, jacobian, shares = motion
     frame_twist = np.empty(6)
     elastic_twist = np.empty(6)
     J_dot_dr = np.empty(6)
@@ -102,7 +121,7 @@ def point_kinematics(table, modal_index, body_poses, body_twists, q, dq, motion)
         b = body[i]
         ne = modal_index[b, 0]
         if ne == 0:
-            _fixed_point_into(i, b, local, body_poses, body_twists, pose, twist)
+            _fixed_point_into(i, b, shares, local, body_poses, body_twists, pose, twist)
             continue
         start = modal_index[b, 1]
         r, dr = q[start:start + ne], dq[start:start + ne]
@@ -111,6 +130,32 @@ def point_kinematics(table, modal_index, body_poses, body_twists, q, dq, motion)
         section_twist_into(local[i], jacobian[i], J_dot_dr, ne, body_twists[b], dr,
                            frame_twist, elastic_twist, twist[i], bias[i])
         compose_into(body_poses[b], local[i], pose[i])
+
+
+@numba.njit(cache=True, inline="always")
+def _fixed_load_into(i, b, w, local, density, wrench):
+    """``wrench[b] += Ad(h_i)^-T (w F_i)`` for point i fixed on body b, ``h_i = local[i]`` =
+    (R, p), ``F_i = density[i]``: (R f, R m + p x R f), the operations of
+    :func:`~softloco.spatial.action.Ad_inv_transpose_wrench_into` in its order, on whole arrays
+    and indices (a per-point view costs a reference count in the loop)."""
+    l0, l1, l2 = w * density[i, 0], w * density[i, 1], w * density[i, 2]
+    l3, l4, l5 = w * density[i, 3], w * density[i, 4], w * density[i, 5]
+    f0 = local[i, 0, 0] * l0 + local[i, 0, 1] * l1 + local[i, 0, 2] * l2
+    f1 = local[i, 1, 0] * l0 + local[i, 1, 1] * l1 + local[i, 1, 2] * l2
+    f2 = local[i, 2, 0] * l0 + local[i, 2, 1] * l1 + local[i, 2, 2] * l2
+    m0 = local[i, 0, 0] * l3 + local[i, 0, 1] * l4 + local[i, 0, 2] * l5
+    m1 = local[i, 1, 0] * l3 + local[i, 1, 1] * l4 + local[i, 1, 2] * l5
+    m2 = local[i, 2, 0] * l3 + local[i, 2, 1] * l4 + local[i, 2, 2] * l5
+    p0, p1, p2 = local[i, 0, 3], local[i, 1, 3], local[i, 2, 3]
+    m0 += p1 * f2 - p2 * f1
+    m1 += p2 * f0 - p0 * f2
+    m2 += p0 * f1 - p1 * f0
+    wrench[b, 0] += f0
+    wrench[b, 1] += f1
+    wrench[b, 2] += f2
+    wrench[b, 3] += m0
+    wrench[b, 4] += m1
+    wrench[b, 5] += m2
 
 
 @numba.njit(cache=True)
@@ -140,6 +185,9 @@ def project_point_loads(table, modal_index, motion, density, added, moving_only,
         b = body[i]
         w = weight[i]
         ne = modal_index[b, 0]
+        if ne == 0 and moving_only:
+            _fixed_load_into(i, b, w, local_all, density, wrench)
+            continue
         local = local_all[i]
         for r in range(6):
             total = density[i, r]
@@ -150,8 +198,6 @@ def project_point_loads(table, modal_index, motion, density, added, moving_only,
         Ad_inv_transpose_wrench_into(local, load, body_load)
         for r in range(6):
             wrench[b, r] += body_load[r]
-        if ne == 0 and moving_only:
-            continue
         M = added[i]
         inertia_in_frame_into(local, M, block, rotated)
         for r in range(6):
