@@ -294,7 +294,11 @@ def loads_onto_bodies(loads, points, modal_index, gravity, t, motion, scratch, w
     point_load_densities(loads, motion, t, gravity, scratch)
     project_point_loads(points, modal_index, motion, scratch.density, scratch.added,
                         opaque(True), wrench, added_body, force, added_modal)  # (as from Python)
-    added_body += loads.static_added
+    static = loads.static_added
+    for j in range(static.shape[0]):    # a loop: the array expression took 2.5 us more (fish)
+        for r in range(6):
+            for c in range(6):
+                added_body[j, r, c] += static[j, r, c]
 
 
 # ---------------------------------------------------------------------------------------------
