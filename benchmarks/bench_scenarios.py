@@ -15,6 +15,9 @@
 For each, the split of one right-hand-side evaluation between its compiled stages, timed one
 by one at a state of the run: tree kinematics, point kinematics, the ambient flow, the loads'
 per-point densities, their projection onto the bodies and modes, and the dynamics kernel.
+Each stage is called from Python there, which unboxes its arguments at every call (the load
+table's many arrays: about 11 us of the fish's load densities); for the fish, the point stages
+are also timed in compiled loops, as the step loop calls them (CPU clock).
 
 Accuracy of each timed run: the maximum deviation of the positions it reports (the fish's
 centre line, the MAV's centre and tip twist) from a tight-tolerance run of the same case
@@ -32,6 +35,7 @@ import math
 import time
 import timeit
 
+import numba
 import numpy as np
 
 import softloco
@@ -41,6 +45,7 @@ from softloco.loads.flows import flow_into
 from softloco.loads.points import (
     FLOW_GIVEN,
     compile_point_loads,
+    evaluate_point_loads,
     new_point_scratch,
     point_load_densities,
 )
@@ -68,8 +73,29 @@ def _best(function, number=200, repeat=7):
     return min(timeit.repeat(function, number=number, repeat=repeat)) / number
 
 
-def evaluation_split(model, loads, state, t):
-    """Microseconds of each compiled stage of one evaluation at ``state``, time ``t``."""
+@numba.njit
+def _repeat(n, stage, args):
+    """``stage(*args)`` n times in a compiled loop (no Python call between them)."""
+    for _ in range(n):
+        stage(*args)
+
+
+def _best_compiled(stage, args, number=2000, repeat=5):
+    """Best CPU time (s, the thread's clock) of one call of ``stage(*args)`` in a compiled
+    loop, over ``repeat`` rounds of ``number`` calls."""
+    _repeat(2, stage, args)
+    best = math.inf
+    for _ in range(repeat):
+        start = time.thread_time()
+        _repeat(number, stage, args)
+        best = min(best, time.thread_time() - start)
+    return best / number
+
+
+def evaluation_split(model, loads, state, t, compiled=False):
+    """Microseconds of each compiled stage of one evaluation at ``state``, time ``t``, each
+    called from Python (its arguments unboxed at every call); with ``compiled``, the point
+    stages again in compiled loops, as the step loop calls them."""
     table, _, _ = compile_point_loads(model, loads)
     points = model.point_table
     motion, scratch = new_point_motion(points), new_point_scratch(points.body.shape[0])
@@ -103,6 +129,28 @@ def evaluation_split(model, loads, state, t):
     print("  split of one evaluation (us): " + ", ".join(
         f"{name} {value:.1f}" for name, value in times.items())
         + f"; sum {sum(times.values()):.1f}", flush=True)
+    if not compiled:
+        return
+    modal_index = model.modal_index
+    loops = {
+        "point kinematics": (point_kinematics, (points, modal_index, poses, twists, state.q,
+                                                state.dq, motion)),
+        "load densities": (point_load_densities, (given, motion, t, gravity, scratch)),
+        "projection": (project_point_loads, (points, modal_index, motion, scratch.density,
+                                             scratch.added, True, wrench, added, force, modal)),
+        "all point loads": (evaluate_point_loads, (table, points, modal_index, gravity, t, poses,
+                                                   twists, state.q, state.dq, motion, scratch,
+                                                   wrench, added, force, modal)),
+    }
+    times = {name: 1e6 * _best_compiled(*loop) for name, loop in loops.items()}
+    times["ambient flow"] = 1e6 * sum(
+        _best_compiled(flow_into, (table.flows, f, positions, t, scratch.velocity,
+                                   scratch.gradient, scratch.rate))
+        for f in range(table.flows.kind.shape[0]))
+    print("  point stages in compiled loops (us, CPU clock): " + ", ".join(
+        f"{name} {times[name]:.1f}" for name in ("point kinematics", "ambient flow",
+                                                 "load densities", "projection"))
+        + f"; all point loads (evaluate_point_loads) {times['all point loads']:.1f}", flush=True)
 
 
 def bench_fish(fraction, rtol):
@@ -129,7 +177,7 @@ def bench_fish(fraction, rtol):
           f"{'met' if wall / max(s.rhs_evaluations, 1) < 60e-6 else 'NOT met'}")
     evaluation_split(run.model, dead_fish_kvs.loads(p, p.street(True)),
                      run.trajectory.state(run.trajectory.time.size // 2),
-                     float(run.trajectory.time[run.trajectory.time.size // 2]))
+                     float(run.trajectory.time[run.trajectory.time.size // 2]), compiled=True)
     reference = dead_fish_kvs.run(rtol=1e-2 * rtol, atol=1e-5 * rtol, **options)
     error = _deviation(run.centre_line, reference.centre_line)
     print(f"  centre-line deviation from an rtol {1e-2 * rtol:g} run: {error:.2e} of its range",

@@ -300,6 +300,32 @@ def test_point_frames_match_their_definitions(name):
     np.testing.assert_allclose(motion.pose, world, rtol=0.0, atol=1e-12)
 
 
+@pytest.mark.parametrize("name", list(MODELS))
+def test_shared_rotations_equal_their_own_computation(name):
+    """A point that shares the rotation of the point before it (``PointMotion.shares``) gets,
+    to the bit, the pose and twist it computes on its own (shares cleared); it shares exactly
+    when it sits on the same body with the same rotation in its frame (the zoo's point cloud,
+    four rotations on one body, shares nothing; a segment's Gauss points after the first do)."""
+    model = MODELS[name]()
+    state = random_state(np.random.default_rng(5), model)
+    kin, motion = motion_at(model, state)
+    table = model.point_table
+    alone = new_point_motion(table)
+    alone.shares[:] = 0
+    point_kinematics(table, model.modal_index, kin.body_pose, kin.body_twist, state.q, state.dq,
+                     alone)
+    np.testing.assert_array_equal(motion.pose, alone.pose)
+    np.testing.assert_array_equal(motion.twist, alone.twist)
+    local, body, _ = expected_local(model, state)
+    rigid = model.modal_index[body, 0] == 0
+    same = [k > 0 and body[k] == body[k - 1] and rigid[k]
+            and np.abs(local[k, :3, :3] - local[k - 1, :3, :3]).max() < 1e-14
+            for k in range(body.size)]
+    assert (motion.shares[rigid] != 0).tolist() == np.array(same)[rigid].tolist()
+    if name != "mav":                  # the MAV's points are all on its modal wings
+        assert motion.shares[rigid].sum() > body.size // 3
+
+
 #: five-point stencils along the path. First derivatives (h = 1e-4): truncation ~ h^4 |d^5/dt^5|
 #: (modal rates up to ~50 rad/s here: ~1e-12 relative), roundoff ~ 1e-16 / h ~ 1e-12; second
 #: derivative of the pose log (h = 3e-4): truncation ~ h^4 |d^6/dt^6|, roundoff ~ 1e-16 / h^2
