@@ -16,7 +16,7 @@ For each, the split of one right-hand-side evaluation between its compiled stage
 by one at a state of the run: tree kinematics, point kinematics, the ambient flow, the loads'
 per-point densities, their projection onto the bodies and modes, and the dynamics kernel.
 Each stage is called from Python there, which unboxes its arguments at every call (the load
-table's many arrays: about 11 us of the fish's load densities); for the fish, the point stages
+table's many arrays: about 6 us of the fish's load densities); for the fish, the point stages
 are also timed in compiled loops, as the step loop calls them (CPU clock).
 
 Accuracy of each timed run: the maximum deviation of the positions it reports (the fish's
