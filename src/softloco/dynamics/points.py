@@ -108,8 +108,8 @@ def point_kinematics(table, modal_index, body_poses, body_twists, q, dq, motion)
     """Fill ``motion`` (:class:`PointMotion`) from the bodies' poses (nb, 4, 4) (body to
     world), their twists (nb, 6) (body frames) and the coordinates q, dq (nv,); ``modal_index``
     (nb, 4) is the model's (modes of body j: ``modal_index[j, 0]`` from ``modal_index[j, 1]``).
-    ``motion`` comes from :func:`new_point_motion`: the local poses of points fixed on a body
-    are set there once."""
+    ``motion`` comes from :func:`new_point_motion`: the local poses of points fixed on a body,
+    and which of them share a rotation, are set there once."""
     # the fields are read once: a NamedTuple field read in a loop costs a reference count
     body, abscissa, shapes = table.body, table.abscissa, table.shapes
     pose, local, twist, bias, jacobian, shares = motion
