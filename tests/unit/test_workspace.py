@@ -116,3 +116,31 @@ def test_a_pickled_model_computes_the_same_dynamics():
     theirs = softloco.forward_dynamics(copy, state)
     for name, value in ours._asdict().items():
         np.testing.assert_array_equal(getattr(theirs, name), value, err_msg=name)
+
+
+def test_inverse_dynamics_names_its_bad_inputs():
+    """Inverse dynamics without loads takes the call that passes fewer arrays (the workspace
+    supplies the rest): its refusals still name the field."""
+    model, rng = tree()
+    ws = softloco.Workspace(model)
+    state = random_state(rng, model)
+    ddq = rng.normal(size=model.nv)
+    ddq[2] = np.inf
+    expect(StateError, lambda: softloco.inverse_dynamics(model, state, joint_acceleration=ddq,
+                                                         workspace=ws), "joint_acceleration")
+    base = np.zeros(6)
+    base[3] = np.nan
+    expect(StateError, lambda: softloco.inverse_dynamics(model, state, base_acceleration=base,
+                                                         workspace=ws), "base_acceleration")
+
+
+def test_large_finite_inputs_are_accepted():
+    """Finiteness is judged entry by entry: 1e200 is a number (its square overflows)."""
+    model, rng = tree()
+    state = random_state(rng, model)
+    tau = np.zeros(model.nv)
+    tau[0] = 1e200
+    result = softloco.forward_dynamics(model, state, joint_torque=tau,
+                                       workspace=softloco.Workspace(model))
+    assert np.isfinite(result.joint_acceleration).all()
+    assert np.abs(result.joint_acceleration).max() > 1e150

@@ -18,11 +18,15 @@ from softloco.errors import SingularInertiaError, StateError, field_error
 from softloco.state import State, check_state_for
 from softloco.validation import as_float_array
 
+#: float64 arrays' dtype: ``is`` costs a third of ``==``; an equal dtype that is another object
+#: takes the general path below, which returns the same array
+_FLOAT64 = np.dtype(np.float64)
+
 
 def _array(value, shape, field):
     """``value`` as a C-contiguous float64 array of ``shape`` (as it is when it already is one:
     its values are checked in compiled code), or a StateError naming ``field``."""
-    if (type(value) is np.ndarray and value.dtype == np.float64 and value.shape == shape
+    if (type(value) is np.ndarray and value.dtype is _FLOAT64 and value.shape == shape
             and value.flags.c_contiguous):
         return value
     return np.ascontiguousarray(as_float_array(value, shape, field, copy=False))
@@ -72,11 +76,12 @@ def _check_mask(model, mask):
 
 @numba.njit(cache=True, inline="always")
 def _finite(array):
-    """True if every entry of ``array`` is finite (the sum of squares is, barring overflow)."""
-    total = 0.0
-    for value in array.ravel():
-        total += value * value
-    return math.isfinite(total)
+    """True if every entry of ``array`` is finite. Iterated with ``flat``: in compiled code
+    ``ravel()`` costs about 40 ns per array (measured), five times the test of 16 entries."""
+    for value in array.flat:
+        if not math.isfinite(value):
+            return False
+    return True
 
 
 @numba.njit(cache=True, inline="always")
@@ -118,6 +123,23 @@ def _checked_dynamics(address, base_pose, base_twist, q, dq, imposed, ddq_impose
                           tau_imposed, base_imposed, base_acceleration, wrench, added,
                           added_modal, True)
     return 0
+
+
+@numba.njit(cache=True)
+def _checked_unloaded(address, base_pose, base_twist, q, dq, inverse, given, base_imposed,
+                      base_acceleration):
+    """:func:`_checked_dynamics` without loads, every coordinate free (``inverse`` False,
+    ``given`` (nv,) the torques) or every joint coordinate imposed (True, ``given`` the joint
+    accelerations): the workspace's own arrays stand for the inputs not given, so that a call
+    from Python unboxes 6 arrays instead of 11 (about 50 ns each)."""
+    ws = workspace_at(address)
+    if inverse:
+        mask, ddq, tau = ws.joint_coordinates, given, ws.zero_coordinates
+    else:
+        mask, ddq, tau = ws.free, ws.zero_coordinates, given
+    return _checked_dynamics(address, base_pose, base_twist, q, dq, mask, ddq, tau, base_imposed,
+                             base_acceleration, ws.no_wrench, ws.no_inertia,
+                             ws.no_modal_inertia)
 
 
 def mixed_dynamics(model, state, imposed=None, joint_acceleration=None, joint_torque=None,
@@ -186,6 +208,11 @@ def _solve(model, state, mask, joint_acceleration, joint_torque, external_wrench
                           "must be a softloco Workspace made for this model (Workspace(model))")
     if state.__class__ is not State or state.q.shape[0] != model.nv:
         check_state_for(model, state)
+    # forward or inverse dynamics without loads: compiled code supplies the missing inputs
+    inverse = mask is model.joint_coordinates and joint_torque is None
+    unloaded = (external_wrench is None and added_inertia is None
+                and added_modal_inertia is None
+                and (inverse or (mask is None and joint_acceleration is None)))
     if mask is None:
         mask = workspace.free
     zeros = workspace.zero_coordinates
@@ -202,9 +229,14 @@ def _solve(model, state, mask, joint_acceleration, joint_torque, external_wrench
     modal = (NO_MODAL_INERTIA if added_modal_inertia is None
              else modal_inertia_or_none(model, added_modal_inertia))
     try:
-        code = _checked_dynamics(workspace.address, state.base_pose, state.base_twist, state.q,
-                                 state.dq, mask, ddq, tau, base_imposed, base_ddq, wrench, added,
-                                 modal)
+        if unloaded:
+            code = _checked_unloaded(workspace.address, state.base_pose, state.base_twist,
+                                     state.q, state.dq, inverse, ddq if inverse else tau,
+                                     base_imposed, base_ddq)
+        else:
+            code = _checked_dynamics(workspace.address, state.base_pose, state.base_twist,
+                                     state.q, state.dq, mask, ddq, tau, base_imposed, base_ddq,
+                                     wrench, added, modal)
     except SingularInertiaError as error:
         raise error.for_model(model) from None
     if code:

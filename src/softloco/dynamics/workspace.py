@@ -39,8 +39,11 @@ body_acceleration   (nb, 6)           d eta_j/dt, body frame (output)
 ==================  ================  ==========================================================
 
 The remaining fields are (6,), (6, 6), (4, 4), (NE, NE), (6, NE) and (2, NE) scratch of the
-passes, and ``model``, the model's :class:`~softloco.model.data.ModelData` (a call from Python
-then passes one structure). The public calls pass not even that: a structure costs about 1 us
+passes; the inputs of a call that gives none (``free`` and ``joint_coordinates``, (nv,) bool
+masks, ``zero_coordinates``, ``zero_twist``, and the empty ``no_wrench``, ``no_inertia``,
+``no_modal_inertia``: compiled code reads them, so a call from Python passes fewer arrays, each
+about 50 ns); and ``model``, the model's :class:`~softloco.model.data.ModelData` (a call from
+Python then passes one structure). The public calls pass not even that: a structure costs about 1 us
 to pass from Python (Numba types it by a call into Python), an integer about 0.05 us, so they
 pass :attr:`Workspace.address` and compiled code rebuilds the structure
 (:func:`workspace_at`).
@@ -85,18 +88,36 @@ _ARRAYS = {
     3: ("poses", "body_pose", "exp_g", "exp_S", "tip_h", "tip_J", "distal", "S_tip", "IA", "Mc",
         "m", "m_inv"),
 }
+#: the inputs of a call that gives none (never written): no coordinate imposed or every joint
+#: coordinate imposed (bool, nv), zero coordinates and twist, no wrench or added inertia
+_INPUTS = (("free", types.Array(types.bool_, 1, "C")),
+           ("joint_coordinates", types.Array(types.bool_, 1, "C")),
+           ("zero_coordinates", types.Array(types.float64, 1, "C")),
+           ("zero_twist", types.Array(types.float64, 1, "C")),
+           ("no_wrench", types.Array(types.float64, 2, "C")),
+           ("no_inertia", types.Array(types.float64, 3, "C")),
+           ("no_modal_inertia", types.Array(types.float64, 3, "C")))
 FIELDS = tuple((name, types.Array(types.float64, ndim, "C"))
-               for ndim, names in _ARRAYS.items() for name in names) + (("model", MODEL_DATA_TYPE),)
+               for ndim, names in _ARRAYS.items() for name in names) + _INPUTS + (
+    ("model", MODEL_DATA_TYPE),)
 WORKSPACE_TYPE = WorkspaceDataType(list(FIELDS))
 
 
 @numba.njit(cache=True)
-def new_workspace_data(model, nb, nv, NE):
+def new_workspace_data(model, nb, nv, NE, joint_coordinates):
     """A :class:`WorkspaceData` for the :class:`~softloco.model.data.ModelData` ``model`` of nb
     bodies, nv coordinates and NE modes at most (arrays zeroed; ``ws.model`` is ``model``, so
-    that a call from Python passes one structure)."""
+    that a call from Python passes one structure); ``joint_coordinates`` (nv,) bool, True at
+    the joints' (not modal) coordinates, is copied."""
     ws = structref.new(WORKSPACE_TYPE)
     ws.model = model
+    ws.free = np.zeros(nv, dtype=np.bool_)
+    ws.joint_coordinates = joint_coordinates.copy()
+    ws.zero_coordinates = np.zeros(nv)
+    ws.zero_twist = np.zeros(6)
+    ws.no_wrench = np.zeros((0, 6))
+    ws.no_inertia = np.zeros((0, 6, 6))
+    ws.no_modal_inertia = np.zeros((0, 0, 0))
     ws.base_acceleration = np.zeros(6)
     ws.ddq = np.zeros(nv)
     ws.tau = np.zeros(nv)
@@ -199,6 +220,11 @@ def _outputs(ws):
             ws.body_pose)
 
 
+@numba.njit(cache=True)
+def _inputs(ws):
+    return ws.free, ws.zero_coordinates, ws.zero_twist
+
+
 class DynamicsResult(NamedTuple):
     """What one evaluation of the dynamics returns.
 
@@ -251,15 +277,15 @@ class Workspace:
             raise field_error(StateError, "model", model, "must be a softloco Model")
         self.model = model
         self.data = new_workspace_data(model.data, model.nb, model.nv,
-                                       model.modal_point_shapes.shape[3])
+                                       model.modal_point_shapes.shape[3],
+                                       model.joint_coordinates)
         self.result = DynamicsResult(*_outputs(self.data))
         #: what compiled entry points take in place of ``data`` (:func:`workspace_at`)
         self.address = address_of(self.data)
         #: the inputs of a call that gives none: no coordinate imposed, zero vectors (writable
-        #: like the caller's arrays, so both share one compiled specialisation; never written)
-        self.free = np.zeros(model.nv, dtype=np.bool_)
-        self.zero_coordinates = np.zeros(model.nv)
-        self.zero_twist = np.zeros(6)
+        #: like the caller's arrays, so both share one compiled specialisation; never written;
+        #: views of the fields of ``data`` that compiled code reads in their place)
+        self.free, self.zero_coordinates, self.zero_twist = _inputs(self.data)
         #: held while a call without a workspace uses the model's shared one
         self.lock = threading.Lock()
 
