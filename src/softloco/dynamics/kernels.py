@@ -13,8 +13,9 @@ and a :class:`~softloco.dynamics.workspace.WorkspaceData`:
                                    accelerations and torques, interbody wrenches.
 
 :func:`mixed_dynamics_kernel` runs them in order. When nothing is free (the base acceleration
-and every joint's imposed), :func:`inverse_pass`, the recursive Newton-Euler algorithm, replaces
-passes 3-5 (:func:`dynamics_passes` chooses). The passes read and write the workspace's named
+and every joint's imposed), :func:`inverse_pass`, the recursive Newton-Euler algorithm with
+each body's inertia applied in its own axes as mass, centre and 3x3 rotational inertia,
+replaces passes 2-5 (:func:`dynamics_passes` chooses). The passes read and write the workspace's named
 arrays only: nothing is allocated, and a pass needs only what the earlier ones wrote.
 
 Every twist, wrench and inertia of body j is expressed with world axes about the body's own
@@ -53,6 +54,7 @@ from softloco.spatial.action import (
     compose_into,
     matvec6_into,
     rigid_inertia_in_frame_into,
+    rigid_inertia_times_into,
     rotate_inertia_into,
     shift_inertia_add_into,
     shift_twist_into,
@@ -729,21 +731,56 @@ def nothing_free(model, imposed, base_imposed):
     return True
 
 
+@numba.njit(cache=True, inline="always")
+def _rigid_body_wrench(model, ws, j, external_wrench, added_inertia, out):
+    """Body j's own wrench ``f_j = M_j A_j + pA_j`` (eq. 53 with the external and added loads
+    of :func:`body_terms_pass`, rigid bodies), computed in the body's axes with the compact
+    inertia (:func:`~softloco.spatial.action.rigid_inertia_times_into`: the (6, 6) inertia is
+    neither rotated to world axes nor formed) and written in world axes about p_j into ``out``
+    (6,): with ``a = R^T A_j``, ``eta`` the body twist and ``g_b = R^T g``,
+    ``f = M (a - [g_b; 0]) + eta x* M eta - F_ext + M_added a``."""
+    R, accel, momentum, bias, wrench = ws.poses[j], ws.a, ws.momentum, ws.scratch, ws.wrench
+    mass, com, J, gravity = model.body_mass[j], model.body_com[j], \
+        model.body_rotational_inertia[j], model.gravity
+    eta = ws.body_twist[j]
+    _unrotate_twist_into(R, ws.A[j], accel)
+    rigid_inertia_times_into(mass, com, J, accel, wrench)
+    rigid_inertia_times_into(mass, com, J, eta, momentum)
+    coad_wrench_into(eta, momentum, bias)                  # -(eta x* M eta)
+    for r in range(3):
+        weight = mass * (R[0, r] * gravity[0] + R[1, r] * gravity[1] + R[2, r] * gravity[2])
+        wrench[r] -= bias[r] + weight
+        momentum[r] = weight                               # m g_b, for its moment c x m g_b
+    wrench[3] -= bias[3] + com[1] * momentum[2] - com[2] * momentum[1]
+    wrench[4] -= bias[4] + com[2] * momentum[0] - com[0] * momentum[2]
+    wrench[5] -= bias[5] + com[0] * momentum[1] - com[1] * momentum[0]
+    if external_wrench.shape[0] > 0:
+        for r in range(6):
+            wrench[r] -= external_wrench[j, r]
+    if added_inertia.shape[0] > 0:
+        for r in range(6):
+            for col in range(6):
+                wrench[r] += added_inertia[j, r, col] * accel[col]
+    _rotate_twist_into(R, wrench, out)
+
+
 @numba.njit(cache=True)
-def inverse_pass(model, ws, q, dq, ddq_imposed, base_acceleration_imposed, full_outputs):
+def inverse_pass(model, ws, q, dq, ddq_imposed, base_acceleration_imposed, external_wrench,
+                 added_inertia, full_outputs):
     """Recursive Newton-Euler inverse dynamics when nothing is free (:func:`nothing_free`), in
-    place of passes 3-5: no articulated inertia is needed. Root to leaf, the accelerations
+    place of passes 2-5: no articulated inertia is needed. Root to leaf, the accelerations
     (eqs. 69, 72 with every ``ddq`` imposed, ``A_0`` the imposed base acceleration) and each
-    body's own wrench ``f_j = M_j A_j + pA_j`` (eq. 53), into ``pA``; leaf to root, the
-    children's wrenches moved to their parent's origin and added (the backward Newton-Euler
-    recursion of the inverse model, what eqs. 56-62 reduce to when every ``bo(j) = 1``), the
-    torques ``tau_j = S_j^T f_j + K q + C dq`` (eq. 70). Outputs as :func:`acceleration_pass`
-    writes them, ``body_wrench[0]`` the wrench that drives the base as
-    :func:`base_acceleration_pass` writes it. Needs :func:`body_terms_pass`."""
+    body's own wrench ``f_j = M_j A_j + pA_j`` (eq. 53, :func:`_rigid_body_wrench`), into
+    ``pA``; leaf to root, the children's wrenches moved to their parent's origin and added (the
+    backward Newton-Euler recursion of the inverse model, what eqs. 56-62 reduce to when every
+    ``bo(j) = 1``), the torques ``tau_j = S_j^T f_j + K q + C dq`` (eq. 70). Outputs as
+    :func:`acceleration_pass` writes them, ``body_wrench[0]`` the wrench that drives the base
+    as :func:`base_acceleration_pass` writes it. Needs :func:`kinematics_pass`; arguments as in
+    :func:`mixed_dynamics_kernel`."""
     parent, joint_dof, v_start = model.parent, model.joint_dof, model.v_start
     K, C = model.joint_stiffness, model.joint_damping
-    poses, c, S, IA, pA, A = ws.poses, ws.c, ws.S, ws.IA, ws.pA, ws.A
-    a, f, arm, ddq, tau = ws.a, ws.f, ws.arm, ws.ddq, ws.tau
+    poses, c, S, pA, A = ws.poses, ws.c, ws.S, ws.pA, ws.A
+    a, arm, ddq, tau = ws.a, ws.arm, ws.ddq, ws.tau
     body_wrench, body_acceleration = ws.body_wrench, ws.body_acceleration
     for k in range(ddq.shape[0]):
         ddq[k] = ddq_imposed[k]
@@ -758,11 +795,10 @@ def inverse_pass(model, ws, q, dq, ddq_imposed, base_acceleration_imposed, full_
                 for k in range(d):
                     value += S[s + k, r] * ddq[s + k]                        # eq. 72
                 A[j, r] = value
-        matvec6_into(IA[j], A[j], f)
-        for r in range(6):
-            pA[j, r] += f[r]                                                # eq. 53
+        _rigid_body_wrench(model, ws, j, external_wrench, added_inertia, pA[j])   # eq. 53
         if full_outputs and j > 0:
-            _unrotate_twist_into(poses[j], A[j], body_acceleration[j])
+            for r in range(6):      # a = R^T A_j, from _rigid_body_wrench
+                body_acceleration[j, r] = a[r]
     for j in range(parent.shape[0] - 1, 0, -1):
         _imposed_torques(S, K, C, q, dq, pA[j], v_start[j], joint_dof[j], tau)
         if full_outputs:
@@ -780,13 +816,14 @@ def dynamics_passes(model, ws, q, dq, imposed, ddq_imposed, tau_imposed, base_im
                     added_modal_inertia, full_outputs):
     """Passes 2-5 of the mixed algorithm, after :func:`kinematics_pass` (the step loop runs the
     loads in between, on the poses and twists it wrote); when nothing is free
-    (:func:`nothing_free`), pass 2 then :func:`inverse_pass`. Arguments as in
+    (:func:`nothing_free`), :func:`inverse_pass` in their place. Arguments as in
     :func:`mixed_dynamics_kernel`."""
+    if nothing_free(model, imposed, base_imposed):
+        inverse_pass(model, ws, q, dq, ddq_imposed, base_acceleration_imposed, external_wrench,
+                     added_inertia, full_outputs)
+        return
     body_terms_pass(model, ws, q, dq, tau_imposed, external_wrench, added_inertia,
                     added_modal_inertia)
-    if nothing_free(model, imposed, base_imposed):
-        inverse_pass(model, ws, q, dq, ddq_imposed, base_acceleration_imposed, full_outputs)
-        return
     articulated_pass(model, ws, q, dq, imposed, ddq_imposed, tau_imposed)
     base_acceleration_pass(ws, base_imposed, base_acceleration_imposed)
     acceleration_pass(model, ws, q, dq, imposed, ddq_imposed, tau_imposed, full_outputs)

@@ -129,6 +129,25 @@ def rigid_inertia_in_frame_into(g, mass, com, rotational_inertia, out):
 
 
 @numba.njit(cache=True, inline="always")
+def rigid_inertia_times_into(mass, com, rotational_inertia, x, out):
+    """out = M @ x for the rigid inertia M of mass (kg), centre of mass com (3,) m and J_c
+    (3, 3) kg m^2 about it, all in the axes of the twist x (6,) and about its origin, without
+    forming M (Pinocchio's compact inertia): linear part ``l = m (v - c x w)``, angular part
+    ``J_c w + c x l``; about 24 multiplications against 36 for the (6, 6) product, and none to
+    build M."""
+    c0, c1, c2 = com[0], com[1], com[2]
+    w0, w1, w2 = x[3], x[4], x[5]
+    l0 = mass * (x[0] - (c1 * w2 - c2 * w1))
+    l1 = mass * (x[1] - (c2 * w0 - c0 * w2))
+    l2 = mass * (x[2] - (c0 * w1 - c1 * w0))
+    J = rotational_inertia
+    out[0], out[1], out[2] = l0, l1, l2
+    out[3] = J[0, 0] * w0 + J[0, 1] * w1 + J[0, 2] * w2 + (c1 * l2 - c2 * l1)
+    out[4] = J[1, 0] * w0 + J[1, 1] * w1 + J[1, 2] * w2 + (c2 * l0 - c0 * l2)
+    out[5] = J[2, 0] * w0 + J[2, 1] * w1 + J[2, 2] * w2 + (c0 * l1 - c1 * l0)
+
+
+@numba.njit(cache=True, inline="always")
 def _rotated_block(R, inertia, r0, c0, a, b):
     """(R S R^T)[a, b] for the 3x3 block S of sym(inertia) at rows r0, columns c0."""
     total = 0.0
