@@ -100,6 +100,15 @@ def _arm_into(poses, j, i, arm):
         arm[r] = poses[j, r, 3] - poses[i, r, 3]
 
 
+@numba.njit(cache=True, inline="always")
+def _any_exponential(joint_kind):
+    """True if a joint is an exponential joint (:func:`exponential_joint_motions` has work)."""
+    for kind in joint_kind:
+        if kind == JOINT_EXPONENTIAL:
+            return True
+    return False
+
+
 @numba.njit(cache=True)
 def exponential_joint_motions(model, ws, q, dq):
     """Relative poses ``exp_g``, body-frame motion subspaces ``exp_S`` and ``exp_nu = dS/dt dq``
@@ -231,7 +240,8 @@ def kinematics_pass(model, ws, base_pose, base_twist, q, dq):
     body_twist, body_pose, nu_local = ws.body_twist, ws.body_pose, ws.nu_local
     exp_g, exp_S, exp_nu = ws.exp_g, ws.exp_S, ws.exp_nu
     joint_placement, joint_basis = model.joint_placement, model.joint_basis
-    exponential_joint_motions(model, ws, q, dq)
+    if _any_exponential(joint_kind):
+        exponential_joint_motions(model, ws, q, dq)
     if model.has_modal:
         modal_tip_motions_into(model.modal_index, model.modal_tip_shapes, model.modal_length,
                                q, dq, ws.tip_h, ws.tip_J, ws.tip_J_dot_dr, ws.work3)
