@@ -29,12 +29,20 @@ n >= 50). Targets: ratio <= 1.0 from 50 bodies on, slope <= 1.1.
 ``--cpu-time`` times with the thread's CPU clock instead of the wall clock, for a machine
 loaded by other work.
 
+``--passes`` prints instead where a call's time goes, per size: the passes run one after the
+other in a compiled loop (kinematics, then + body terms, + articulated, + base acceleration,
++ accelerations, + the interbody wrenches), the compiled entry of the public call (input
+checks included) in a compiled loop and called from Python, and the public call. The compiled
+loops compile at Numba's level, softloco's own entry at its lower one (``_compile_level``), so
+the differences are indications.
+
 Usage::
 
     python benchmarks/bench_forward_dynamics.py            # 10, 50, 100, 200, 500 bodies
     python benchmarks/bench_forward_dynamics.py --quick    # smoke run (CI)
     python benchmarks/bench_forward_dynamics.py --sizes 50 100 --repeat 9
     python benchmarks/bench_forward_dynamics.py --joint spherical
+    python benchmarks/bench_forward_dynamics.py --passes --sizes 2 10 50 --cpu-time
 """
 
 import argparse
@@ -46,8 +54,9 @@ import numba
 import numpy as np
 
 import softloco
+from softloco.dynamics import kernels
 from softloco.dynamics.kernels import mixed_dynamics_kernel
-from softloco.dynamics.mixed import NO_INERTIA, NO_MODAL_INERTIA, NO_WRENCH
+from softloco.dynamics.mixed import NO_INERTIA, NO_MODAL_INERTIA, NO_WRENCH, _checked_unloaded
 from softloco.integrate.laws import compile_laws
 from softloco.integrate.runner import run_system
 from softloco.integrate.system import Q_START, derivative, state_size
@@ -348,6 +357,66 @@ def inverse_timings(model, pm, state, rng, row):
     return {"rnea": lambda: pin.rnea(pm, data, q, v, acceleration), "inverse": inverse}
 
 
+#: the cumulative stages of ``--passes``
+STAGES = ("kinematics", "+body terms", "+articulated", "+base", "+accelerations", "+wrenches")
+
+
+@numba.njit
+def _passes(count, stage, model, ws, base_pose, base_twist, q, dq, free, zeros, tau):
+    """``count`` runs of the first ``stage + 1`` passes of forward dynamics (STAGES)."""
+    for _ in range(count):
+        kernels.kinematics_pass(model, ws, base_pose, base_twist, q, dq)
+        if stage >= 1:
+            kernels.body_terms_pass(model, ws, q, dq, tau, NO_WRENCH, NO_INERTIA,
+                                    NO_MODAL_INERTIA)
+        if stage >= 2:
+            kernels.articulated_pass(model, ws, q, dq, free, zeros, tau)
+        if stage >= 3:
+            kernels.base_acceleration_pass(ws, False, ws.zero_twist)
+        if stage >= 4:
+            kernels.acceleration_pass(model, ws, q, dq, free, zeros, tau, stage >= 5)
+
+
+@numba.njit
+def _entries(count, address, base_pose, base_twist, q, dq, tau, zero_twist):
+    """``count`` calls of the public forward call's compiled entry (checks included)."""
+    for _ in range(count):
+        _checked_unloaded(address, base_pose, base_twist, q, dq, False, tau, False, zero_twist)
+
+
+def pass_costs(n, joint, repeat, min_time):
+    """Microseconds of each stage of a forward-dynamics call (``--passes``) on a chain."""
+    model, _, rng = build_models(n, "chain", seed=n, joint=joint)
+    state, tau = random_inputs(model, rng)
+    ws = softloco.Workspace(model)
+    arrays = (state.base_pose, state.base_twist, state.q, state.dq)
+    loop = 200
+
+    def stage_function(stage):
+        return lambda: _passes(loop, stage, model.data, ws.data, *arrays, ws.free,
+                               ws.zero_coordinates, tau)
+
+    functions = {name: stage_function(k) for k, name in enumerate(STAGES)}
+    functions["entry, compiled loop"] = lambda: _entries(loop, ws.address, *arrays, tau,
+                                                         ws.zero_twist)
+    times = best_times(functions, repeat, min_time)
+    times = {name: value / loop for name, value in times.items()}
+    times.update(best_times({
+        "entry from Python": lambda: _checked_unloaded(ws.address, *arrays, False, tau, False,
+                                                       ws.zero_twist),
+        "public call": lambda: softloco.forward_dynamics(model, state, joint_torque=tau,
+                                                         workspace=ws)}, repeat, min_time))
+    return times
+
+
+def print_pass_costs(sizes, joints, repeat, min_time):
+    for joint in joints:
+        for n in sorted(sizes):
+            times = pass_costs(n, joint, repeat, min_time)
+            print(f"{joint} chain, {n} bodies (us): " + ", ".join(
+                f"{name} {value * 1e6:.3f}" for name, value in times.items()))
+
+
 def slope(rows, key, n_min=50):
     points = [(r["n"], r[key]) for r in rows if r["n"] >= n_min and key in r]
     if len(points) < 2:
@@ -447,6 +516,8 @@ def main(argv=None):
     parser.add_argument("--topology", choices=TOPOLOGIES, nargs="+", default=list(TOPOLOGIES))
     parser.add_argument("--joint", choices=JOINTS, nargs="+", default=list(JOINTS),
                         help="joint kinds (spherical: the multi-DoF path)")
+    parser.add_argument("--passes", action="store_true",
+                        help="where a forward call's time goes, pass by pass (chains)")
     args = parser.parse_args(argv)
     sizes = args.sizes or (QUICK_SIZES if args.quick else FULL_SIZES)
     repeat = args.repeat or (3 if args.quick else 7)
@@ -460,6 +531,9 @@ def main(argv=None):
           + (f"pinocchio {pin.__version__}" if pin is not None else "pinocchio not installed")
           + f"; best of {repeat} repeats; numpy {np.__version__}; python {sys.version.split()[0]}")
     start = time.perf_counter()
+    if args.passes:
+        print_pass_costs(sizes, args.joint, repeat, min_time)
+        return 0
     rows = [run_case(n, topology, repeat, min_time, joint)
             for joint in args.joint for topology in args.topology for n in sorted(sizes)
             if joint == "revolute" or n <= SPHERICAL_MAX_BODIES]
