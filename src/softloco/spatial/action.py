@@ -105,15 +105,23 @@ def rigid_inertia_in_frame_into(g, mass, com, rotational_inertia, out):
          g[1, 0] * com[0] + g[1, 1] * com[1] + g[1, 2] * com[2] + g[1, 3],
          g[2, 0] * com[0] + g[2, 1] * com[1] + g[2, 2] * com[2] + g[2, 3])
     cc = c[0] * c[0] + c[1] * c[1] + c[2] * c[2]
+    J = rotational_inertia
+    # the columns of J R^T, computed once (27 products instead of 54 inside the loop below)
+    JRt = ((J[0, 0] * g[0, 0] + J[0, 1] * g[0, 1] + J[0, 2] * g[0, 2],
+            J[1, 0] * g[0, 0] + J[1, 1] * g[0, 1] + J[1, 2] * g[0, 2],
+            J[2, 0] * g[0, 0] + J[2, 1] * g[0, 1] + J[2, 2] * g[0, 2]),
+           (J[0, 0] * g[1, 0] + J[0, 1] * g[1, 1] + J[0, 2] * g[1, 2],
+            J[1, 0] * g[1, 0] + J[1, 1] * g[1, 1] + J[1, 2] * g[1, 2],
+            J[2, 0] * g[1, 0] + J[2, 1] * g[1, 1] + J[2, 2] * g[1, 2]),
+           (J[0, 0] * g[2, 0] + J[0, 1] * g[2, 1] + J[0, 2] * g[2, 2],
+            J[1, 0] * g[2, 0] + J[1, 1] * g[2, 1] + J[1, 2] * g[2, 2],
+            J[2, 0] * g[2, 0] + J[2, 1] * g[2, 1] + J[2, 2] * g[2, 2]))
     for a in range(3):
         for b in range(a, 3):
             # (R J R^T)_ab + m (|c|^2 delta_ab - c_a c_b), one triangle mirrored: exactly
             # symmetric (the articulated-body reduction amplifies any skew part, docs/design.md)
-            s = 0.0
-            for k in range(3):
-                s += g[a, k] * (rotational_inertia[k, 0] * g[b, 0]
-                                + rotational_inertia[k, 1] * g[b, 1]
-                                + rotational_inertia[k, 2] * g[b, 2])
+            column = JRt[b]
+            s = g[a, 0] * column[0] + g[a, 1] * column[1] + g[a, 2] * column[2]
             out[3 + a, 3 + b] = out[3 + b, 3 + a] = s - mass * c[a] * c[b]
             out[a, b] = out[b, a] = 0.0
         out[3 + a, 3 + a] += mass * cc
