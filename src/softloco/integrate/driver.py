@@ -1,11 +1,11 @@
 """The compiled integration loop: step-size control, samples, change of chart, divergence.
 
 :func:`advance` runs the one compiled entry point of the run's method family
-(:func:`advance_explicit` or :func:`advance_radau`). It takes at most ``max_steps`` steps and
-returns; the Python driver calls it in chunks (progress bar, Ctrl-C, checkpoints between
-chunks). The steps depend only on the :class:`~softloco.integrate.carry.Carry`, never on where
-a chunk ends, so a run split in chunks or resumed from a checkpoint takes exactly the steps of
-an uninterrupted one.
+(:func:`advance_explicit`, :func:`advance_radau` or :func:`advance_verlet`). It takes at most
+``max_steps`` steps and returns; the Python driver calls it in chunks (progress bar, Ctrl-C,
+checkpoints between chunks). The steps depend only on the
+:class:`~softloco.integrate.carry.Carry`, never on where a chunk ends, so a run split in chunks
+or resumed from a checkpoint takes exactly the steps of an uninterrupted one.
 
 Step-size control (explicit pairs, as in Hairer-Norsett-Wanner I, II.4 and SciPy):
 ``h_new = h min(10, max(0.2, 0.9 err^(-1/(p+1))))`` with no increase right after a
@@ -22,7 +22,7 @@ from typing import NamedTuple
 import numba
 import numpy as np
 
-from softloco.integrate import explicit, radau
+from softloco.integrate import explicit, radau, verlet
 from softloco.integrate.carry import (
     C_DETAIL,
     C_HAVE_SOL,
@@ -57,7 +57,7 @@ from softloco.integrate.system import (
     evaluate,
     joint_inputs,
 )
-from softloco.integrate.tableaus import METHOD_RADAU
+from softloco.integrate.tableaus import METHOD_RADAU, METHOD_VERLET
 
 SAFETY = 0.9
 MIN_FACTOR = 0.2
@@ -69,7 +69,7 @@ class Settings(NamedTuple):
 
     method : int            ``METHOD_*`` code.
     order : int             order of the error estimate (sets the first step size).
-    adaptive : bool         False: constant steps of ``dt`` (always so for RK4).
+    adaptive : bool         False: constant steps of ``dt`` (always so for RK4 and Verlet).
     dt : float              fixed step (s); for adaptive methods, the first step (0: automatic).
     rtol : float            relative tolerance.
     atol : (n,) array       absolute tolerances, units of each state component.
@@ -386,15 +386,18 @@ def _check_state(system, settings, carry):
 
 @numba.njit(cache=True, inline="always")
 def _write_samples(system, settings, tab, carry, t, h, t_new, K, Z, y_new, dense,
-                   value, samples, records, implicit):
+                   value, samples, records, implicit, leapfrog):
     """Write the samples in (t, t_new] from the step's dense output (Radau, ``implicit``: also
-    keep its collocation polynomial for the next step's Newton guess)."""
+    keep its collocation polynomial for the next step's Newton guess; position Verlet,
+    ``leapfrog``: its interpolant from the step's ends)."""
     if implicit:
         radau.dense_coefficients(Z, carry.sol)
     i = carry.counters[C_SAMPLE]
     if i >= samples.times.shape[0] or samples.times[i] > t_new:
         return
-    if implicit:         # (a positive test on the literal: Numba prunes the dead branch)
+    if implicit:         # (positive tests on the literals: Numba prunes the dead branches)
+        pass
+    elif leapfrog:
         pass
     else:
         carry.counters[C_NFEV] += explicit.prepare_dense(
@@ -403,6 +406,8 @@ def _write_samples(system, settings, tab, carry, t, h, t_new, K, Z, y_new, dense
         x = (samples.times[i] - t) / h
         if samples.times[i] == t_new:
             value[:] = y_new
+        elif leapfrog:
+            verlet.dense_value(system.nq, carry.y, y_new, h, x, value)
         elif implicit:
             radau.dense_value(carry.sol, carry.y, x, value)
         else:
@@ -416,11 +421,11 @@ def advance(system, settings, tab, carry, work, samples, records, max_steps):
     """Take up to ``max_steps`` steps towards ``settings.t_end``, writing (and recording) the
     samples passed. Starts the run first if ``carry`` is fresh.
 
-    Calls the compiled loop of the run's method family, :func:`advance_radau` or
-    :func:`advance_explicit`: each compiles the steps of its own family only (a literal flag
-    of the inlined loop :func:`_advance` prunes the other's branches), so an explicit run does
-    not compile the Radau iteration, its Jacobian and its complex LU, nor a Radau run the
-    explicit stages.
+    Calls the compiled loop of the run's method family, :func:`advance_radau`,
+    :func:`advance_verlet` or :func:`advance_explicit`: each compiles the steps of its own
+    family only (literal flags of the inlined loop :func:`_advance` prune the others'
+    branches), so an explicit run does not compile the Radau iteration, its Jacobian and its
+    complex LU, nor a Radau or Verlet run the explicit stages.
 
     ``carry.counters[C_STATUS]`` tells why it returned: still running (max_steps reached),
     finished, or a ``STATUS_*`` divergence code with ``C_DETAIL``/``S_VALUE`` naming it.
@@ -430,26 +435,35 @@ def advance(system, settings, tab, carry, work, samples, records, max_steps):
     known. The rest of the carry is then half-updated: the caller restores the copy it took
     before the call (:func:`softloco.integrate.runner._integrate`).
     """
-    loop = advance_radau if settings.method == METHOD_RADAU else advance_explicit
+    loop = {METHOD_RADAU: advance_radau, METHOD_VERLET: advance_verlet}.get(settings.method,
+                                                                           advance_explicit)
     loop(system, settings, tab, carry, work, samples, records, max_steps)
 
 
 @numba.njit(cache=True)
 def advance_explicit(system, settings, tab, carry, work, samples, records, max_steps):
     """:func:`advance` of RK4, DOPRI5 and DOP853 runs."""
-    _advance(system, settings, tab, carry, work, samples, records, max_steps, False)
+    _advance(system, settings, tab, carry, work, samples, records, max_steps, False, False)
 
 
 @numba.njit(cache=True)
 def advance_radau(system, settings, tab, carry, work, samples, records, max_steps):
     """:func:`advance` of Radau IIA runs."""
-    _advance(system, settings, tab, carry, work, samples, records, max_steps, True)
+    _advance(system, settings, tab, carry, work, samples, records, max_steps, True, False)
+
+
+@numba.njit(cache=True)
+def advance_verlet(system, settings, tab, carry, work, samples, records, max_steps):
+    """:func:`advance` of position-Verlet runs (:mod:`softloco.integrate.verlet`)."""
+    _advance(system, settings, tab, carry, work, samples, records, max_steps, False, True)
 
 
 @numba.njit(cache=True, inline="always")
-def _advance(system, settings, tab, carry, work, samples, records, max_steps, implicit):
-    """The step loop of :func:`advance`; ``implicit`` (a literal: True for Radau) selects the
-    method family at compile time."""
+def _advance(system, settings, tab, carry, work, samples, records, max_steps, implicit,
+             leapfrog):
+    """The step loop of :func:`advance`; ``implicit`` (a literal: True for Radau) and
+    ``leapfrog`` (a literal: True for position Verlet) select the method family at compile
+    time."""
     if carry.counters[C_STARTED] == 0:
         _start(system, settings, carry, samples, records, implicit)
     n = carry.y.shape[0]
@@ -462,7 +476,12 @@ def _advance(system, settings, tab, carry, work, samples, records, max_steps, im
         t = carry.scalars[S_TIME]
         if t >= settings.t_end or carry.counters[C_STATUS] != STATUS_RUNNING:
             break
-        if implicit:
+        if leapfrog:
+            h = min(carry.scalars[S_STEP], settings.t_end - t)
+            carry.counters[C_NFEV] += verlet.step(system, t, carry.anchor, carry.y, h, K[0],
+                                                  y_new)
+            recompute_jac = False
+        elif implicit:
             h, recompute_jac = _radau_step(system, settings, carry, work, Z, y_new)
         else:
             h = _explicit_step(system, settings, tab, carry, K, y_new)
@@ -476,12 +495,14 @@ def _advance(system, settings, tab, carry, work, samples, records, max_steps, im
         # the last step ends exactly at t_end (fixed steps: up to the round-off of t + k dt)
         t_new = settings.t_end if settings.t_end - (t + h) <= 1e-7 * h else t + h
         _write_samples(system, settings, tab, carry, t, h, t_new, K, Z, y_new, dense,
-                       value, samples, records, implicit)
+                       value, samples, records, implicit, leapfrog)
         # the new point becomes the origin of the next chart
         new_anchor = chart_pose(carry.anchor, y_new[0:6])
         _orthonormalize(new_anchor)
         y_new[0:6] = 0.0
-        if implicit:
+        if leapfrog:        # no evaluation at the step's end: f is the midpoint's
+            carry.f[:] = K[0]
+        elif implicit:
             derivative(system, t_new, new_anchor, y_new, value)
             carry.counters[C_NFEV] += 1
             carry.f[:] = value

@@ -50,7 +50,7 @@ from softloco.integrate.system import (
     activate,
     state_size,
 )
-from softloco.integrate.tableaus import METHOD_RADAU, METHODS, ORDERS, tableau
+from softloco.integrate.tableaus import FIXED_STEP, METHOD_RADAU, METHODS, ORDERS, tableau
 from softloco.integrate.trajectory import Statistics, Trajectory
 from softloco.io.results import check_output, write_checkpoint
 from softloco.loads.points import compile_point_loads, flow_domain_error, new_point_scratch
@@ -122,7 +122,7 @@ def _settings(model, system, duration, method, rtol, atol, dt, adaptive, max_ste
     rtol = _positive(rtol, "rtol")
     if not 1e-13 <= rtol < 1.0:
         raise field_error(StateError, "rtol", rtol, "must be in [1e-13 (round-off), 1)")
-    fixed = method == "rk4" or not as_flag(adaptive, "adaptive")
+    fixed = method in FIXED_STEP or not as_flag(adaptive, "adaptive")
     if fixed and dt is None:
         raise field_error(StateError, "dt", dt, f"a step is needed: method {method!r} "
                           f"with adaptive={adaptive}")
@@ -356,15 +356,18 @@ def simulate(model, initial_state, duration, *, method="dop853", rtol=1e-6, atol
         At t = 0. Coordinates of imposed joints are replaced by their laws' values.
     duration : float
         Simulated time, s.
-    method : {"dop853", "dopri5", "radau", "rk4"}
+    method : {"dop853", "dopri5", "radau", "rk4", "verlet"}
         Adaptive explicit pairs of order 8 and 5 (DOPRI5 is ode45's method), Radau IIA of order
-        5 for stiff systems (fine beam meshes), or classical RK4 with the fixed step ``dt``.
+        5 for stiff systems (fine beam meshes), classical RK4 with the fixed step ``dt``, or
+        position Verlet with the fixed step ``dt`` (PyElastica's scheme, one evaluation per
+        step, for undamped oscillatory systems: :mod:`softloco.integrate.verlet`).
         All integrate the base pose on SE(3) (Munthe-Kaas): see docs/integration.md.
     rtol, atol : float, and float or (n,) array
         Tolerances of the adaptive methods on the state vector ``[theta, base_twist, q, dq]``
         (units of each component: m, rad, m/s, rad/s).
     dt : float, optional
-        Step of RK4 and of any method with ``adaptive=False`` (s); first step otherwise.
+        Step of RK4, of position Verlet and of any method with ``adaptive=False`` (s); first
+        step otherwise.
     max_step, min_step : float
         Bounds on the step (s). A step that must fall below ``min_step`` (default: round-off)
         stops the run as diverged.

@@ -17,12 +17,16 @@ METHOD_RK4 = 0
 METHOD_DOPRI5 = 1
 METHOD_DOP853 = 2
 METHOD_RADAU = 3
+METHOD_VERLET = 4
 
 #: public names of the methods, as ``simulate(method=...)`` takes them
 METHODS = {"rk4": METHOD_RK4, "dopri5": METHOD_DOPRI5, "dop853": METHOD_DOP853,
-           "radau": METHOD_RADAU}
-#: order of each method
-ORDERS = {"rk4": 4, "dopri5": 5, "dop853": 8, "radau": 5}
+           "radau": METHOD_RADAU, "verlet": METHOD_VERLET}
+#: order of each method (position Verlet's with accelerations independent of the velocities;
+#: 1 otherwise: :mod:`softloco.integrate.verlet`)
+ORDERS = {"rk4": 4, "dopri5": 5, "dop853": 8, "radau": 5, "verlet": 2}
+#: the methods that take fixed steps only (``dt`` is required)
+FIXED_STEP = ("rk4", "verlet")
 
 
 class Tableau(NamedTuple):
@@ -78,7 +82,8 @@ def _dop853():
 
 
 def tableau(method):
-    """The :class:`Tableau` of an explicit method code (Radau: a placeholder of RK4's shape)."""
+    """The :class:`Tableau` of an explicit method code (Radau, position Verlet: a placeholder of
+    RK4's shape)."""
     if method == METHOD_DOPRI5:
         return _dopri5()
     if method == METHOD_DOP853:
