@@ -10,12 +10,14 @@ friction), MuscleTorques (beta spline 17.4, 48.5, 5.4, 14.7 N m, wavelength 0.97
 lifts off the ground and PyElastica's state becomes NaN within 8 to 14 s at every step tried;
 a damper 25 times stronger (0.05 1/s, a drag of 0.2 % of the friction) keeps it down, and
 those runs are the reference. softloco runs the shipped
-``continuum-snake.toml`` (a planar Kirchhoff beam with the penalty ground contact, RK4).
+``continuum-snake.toml`` (a planar Kirchhoff beam with the penalty ground contact), with RK4
+and with position Verlet (``simulate(method="verlet")``, PyElastica's scheme).
 
 Printed: for each run the mean forward and lateral velocities as PyElastica's post-processing
 computes them (``softloco.scenarios.continuum_snake.projected_velocity``), the wall time and
 the steps; a convergence study of each code (PyElastica: time step and elements; softloco:
-tolerance, segments, contact points per segment and the friction regularization), the relative
+step, segments, contact points per segment and the friction regularization, and position
+Verlet's observed order in its step), the relative
 difference of the mean forward velocities of the finest runs and the ratio of wall times at
 comparable accuracy. Numba compilation is excluded (a warm-up run of each code first).
 
@@ -32,20 +34,11 @@ import io
 import re
 import time
 
-import numba
 import numpy as np
 
-from softloco.dynamics.kinematics import center_of_mass, spatial_momentum
-from softloco.integrate.laws import compile_laws
-from softloco.integrate.runner import run_system
-from softloco.integrate.system import Q_START, derivative, state_size
 from softloco.io.modelfile import loads_model_file
-from softloco.loads.points import compile_point_loads
 from softloco.scenarios import continuum_snake as snake
 from softloco.scenarios.files import scenario_file
-from softloco.spatial.action import compose_into
-from softloco.spatial.lie import exp_se3
-from softloco.state import State
 
 LENGTH, RADIUS, DENSITY, YOUNG = 1.0, 0.025, 1000.0, 1e7
 GRAVITY, PERIOD, FROUDE = -9.80665, 2.0, 0.1
@@ -122,66 +115,6 @@ def softloco_snake(times, segments=50, gauss_points=1, slip_velocity=None, **set
             trajectory.status)
 
 
-@numba.njit
-def _half_drift(system, anchor, y, h, pose):
-    """Advance the base pose ``anchor`` (4, 4) by ``exp(h eta_0)`` and q by ``h dq``."""
-    nq, nv = system.nq, system.nv
-    compose_into(anchor, exp_se3(h * y[6:12]), pose)
-    anchor[:] = pose
-    y[Q_START:Q_START + nq] += h * y[Q_START + nq:Q_START + nq + nv]
-
-
-@numba.njit
-def _position_verlet(system, anchor, y, h, steps_per_sample, poses, states):
-    """PyElastica's PositionVerlet on softloco's right-hand side, one evaluation per step:
-    half drift, kick with the accelerations there (at the velocities of the step's start), half
-    drift. The base pose is ``anchor`` (advanced on SE(3)), the chart coordinates of ``y``
-    stay zero. Writes the samples' base poses (ns, 4, 4) and states (ns, n)."""
-    nq, nv = system.nq, system.nv
-    rate = np.empty(y.shape[0])
-    pose = np.empty((4, 4))
-    t = 0.0
-    poses[0], states[0] = anchor, y
-    for sample in range(1, poses.shape[0]):
-        for _ in range(steps_per_sample):
-            _half_drift(system, anchor, y, 0.5 * h, pose)
-            derivative(system, t + 0.5 * h, anchor, y, rate)
-            y[6:12] += h * rate[6:12]
-            y[Q_START + nq:Q_START + nq + nv] += h * rate[Q_START + nq:Q_START + nq + nv]
-            _half_drift(system, anchor, y, 0.5 * h, pose)
-            t += h
-        poses[sample], states[sample] = anchor, y
-
-
-def verlet_snake(times, segments=20, steps_per_sample=24):
-    """Prototype, not a method of ``simulate``: the shipped model with ``segments`` integrated
-    by :func:`_position_verlet` at ``steps_per_sample`` steps per sample of the evenly spaced
-    ``times`` (24 at PyElastica's samples, 0.0166 s apart: 6.92e-4 s, within the leapfrog's
-    bound 2 / omega_max = 7.8e-4 s of the stiffest bending mode at 20 segments, where RK4's is
-    1.1e-3 s for four evaluations).
-    Returns ``(com positions, com velocities, wall time (s), steps)``."""
-    spec = snake.snake_file(segments, 1)
-    model, state = spec.model, spec.initial_state
-    compiled = compile_laws(model, spec.motions, spec.torques)
-    point_loads, python_loads, _ = compile_point_loads(model, spec.loads)
-    system = run_system(model, compiled, point_loads, bool(python_loads), False)
-    nq, nv = model.nq, model.nv
-    y = np.zeros(state_size(system))
-    y[6:12], y[Q_START:Q_START + nq], y[Q_START + nq:Q_START + nq + nv] = (
-        state.base_twist, state.q, state.dq)
-    anchor = np.array(state.base_pose)
-    poses, states = np.empty((len(times), 4, 4)), np.empty((len(times), y.size))
-    start = time.perf_counter()
-    _position_verlet(system, anchor, y, (times[1] - times[0]) / steps_per_sample,
-                     steps_per_sample, poses, states)
-    wall = time.perf_counter() - start
-    samples = [State(p, x[6:12], x[Q_START:Q_START + nq], x[Q_START + nq:Q_START + nq + nv])
-               for p, x in zip(poses, states, strict=True)]
-    position = np.array([center_of_mass(model, sample) for sample in samples])
-    velocity = np.array([spatial_momentum(model, sample)[:3] for sample in samples])
-    return position, velocity / model.total_mass, wall, (len(times) - 1) * steps_per_sample
-
-
 #: the window of the comparison when a run does not last (PyElastica's diverge): whole periods
 #: after the ramp and the start of the gait
 WINDOW = (2.0 * PERIOD, 5.0 * PERIOD)
@@ -219,34 +152,57 @@ def _row(code, case, times, position, velocity, wall, steps, status=""):
 
 
 def quick():
-    """Both codes and the position-Verlet prototype over 0.5 s (the ramp): the centre of
-    mass's travel and the wall times (compilation included on a first run of softloco)."""
+    """Both codes over 0.5 s (the ramp), softloco with the file's method and with position
+    Verlet: the centre of mass's travel and the wall times (compilation included on a first run
+    of softloco)."""
     duration, dt = 0.5, 1e-4
     times, com, _, wall_e, steps = pyelastica_snake(dt=dt, final_time=duration)
-    position, _, wall_s, steps_s, status = softloco_snake(times)
     print(f"quick: {duration} s of the ramp; centre of mass travel (x, z), m")
     print(f"  PyElastica (dt {dt:g})  {com[-1, 0] - com[0, 0]:+.6e} {com[-1, 2] - com[0, 2]:+.6e}"
           f"  wall {wall_e:.2f} s, {steps} steps")
-    print(f"  softloco (the file's)  {position[-1, 0] - position[0, 0]:+.6e} "
-          f"{position[-1, 2] - position[0, 2]:+.6e}  wall {wall_s:.2f} s, {steps_s} steps, "
-          f"{status}")
-    position, _, wall_v, steps_v = verlet_snake(times)
-    print(f"  position Verlet (20 s.) {position[-1, 0] - position[0, 0]:+.6e} "
-          f"{position[-1, 2] - position[0, 2]:+.6e}  wall {wall_v:.2f} s, {steps_v} steps")
+    for case, segments, settings in (("the file's", 50, {}),
+                                     ("Verlet, 20 segm.", 20, VERLET_SETTINGS)):
+        position, _, wall_s, steps_s, status = softloco_snake(times, segments, **settings)
+        print(f"  softloco ({case}) {position[-1, 0] - position[0, 0]:+.6e} "
+              f"{position[-1, 2] - position[0, 2]:+.6e}  wall {wall_s:.2f} s, {steps_s} steps, "
+              f"{status}")
 
 
 #: PyElastica's runs: (elements, time step s, damper 1/s): the example's damper (2e-3 1/s),
 #: whose runs diverge, and 25 times it (0.05 1/s), which keeps them on the ground
 PYELASTICA_CASES = ((50, 1e-4, 2e-3), (50, 5e-5, 2e-3), (50, 1e-4, 0.05), (50, 5e-5, 0.05),
                     (50, 2.5e-5, 0.05), (100, 2.5e-5, 0.05))
-#: softloco's runs: (segments, contact points per segment, v_eps m/s, RK4 step s)
-SOFTLOCO_CASES = ((10, 1, 1e-2, 5e-4), (20, 1, 1e-2, 5e-4), (20, 1, 1e-2, 1e-3),
-                  (20, 1, 1e-2, 1.1e-3), (20, 1, 3e-3, 5e-4), (20, 1, 1e-3, 2.5e-4),
-                  (20, 3, 1e-2, 5e-4), (50, 1, 1e-2, 2.5e-4), (50, 1, 1e-3, 1e-4))
-#: the pair compared for speed at equal accuracy (about 1.5 % from each code's converged value):
-#: PyElastica's example (50 elements, its step 1e-4 s) and softloco's 20 segments at RK4's
-#: largest stable step (1e-3 s; 1.1e-3 s is past the stiffest bending mode's bound)
-SPEED_PAIR = ((50, 1e-4, 0.05), (20, 1, 1e-2, 1e-3))
+#: position Verlet's step at 20 segments: 24 steps per sample of PyElastica's example (0.0166 s
+#: apart), 6.92e-4 s, within its bound 2 / omega_max = 7.8e-4 s of the stiffest bending mode
+VERLET_DT = 166e-4 / 24
+VERLET_SETTINGS = {"method": "verlet", "dt": VERLET_DT}
+#: softloco's runs: (segments, contact points per segment, v_eps m/s, method, step s)
+SOFTLOCO_CASES = ((10, 1, 1e-2, "rk4", 5e-4), (20, 1, 1e-2, "rk4", 5e-4),
+                  (20, 1, 1e-2, "rk4", 1e-3), (20, 1, 1e-2, "rk4", 1.1e-3),
+                  (20, 1, 1e-2, "verlet", VERLET_DT), (20, 1, 1e-2, "verlet", VERLET_DT / 2),
+                  (20, 1, 1e-2, "verlet", VERLET_DT / 4),
+                  (20, 1, 3e-3, "rk4", 5e-4), (20, 1, 1e-3, "rk4", 2.5e-4),
+                  (20, 3, 1e-2, "rk4", 5e-4), (50, 1, 1e-2, "rk4", 2.5e-4),
+                  (50, 1, 1e-2, "verlet", VERLET_DT / 4), (50, 1, 1e-3, "rk4", 1e-4))
+#: the runs compared for speed at equal accuracy (about 1.5 % from each code's converged value):
+#: PyElastica's example (50 elements, its step 1e-4 s) against softloco's 20 segments at RK4's
+#: largest stable step (1e-3 s; 1.1e-3 s is past the stiffest bending mode's bound) and with
+#: position Verlet
+SPEED_RUNS = ((50, 1e-4, 0.05), (20, 1, 1e-2, "rk4", 1e-3), (20, 1, 1e-2, "verlet", VERLET_DT))
+
+
+def _softloco_row(times, key):
+    segments, gauss, slip, method, dt = key
+    position, velocity, wall, steps, status = softloco_snake(times, segments, gauss, slip,
+                                                             method=method, dt=dt)
+    return _row("softloco", f"{segments} segm., {gauss} pt, v_eps {slip:g}, {method} {dt:.3g}",
+                times, position, velocity, wall, steps,
+                "" if status == "completed" else f"  {status}")
+
+
+def _observed_order(values):
+    """Order p of convergence of three results at steps h, h/2, h/4 (Richardson)."""
+    return float(np.log2(abs(values[0] - values[1]) / abs(values[1] - values[2])))
 
 
 def full():
@@ -260,54 +216,44 @@ def full():
         pyelastica[(n_elem, dt, damping)] = _row(
             "PyElastica", f"{n_elem} elem., dt {dt:g} s, damper {damping:g}", run_times, com,
             velocity, wall, steps)
-    softloco_snake(times[:31])                                     # warm-up (compilation)
-    ours = {}
-    for segments, gauss, slip, dt in SOFTLOCO_CASES:
-        position, velocity, wall, steps, status = softloco_snake(
-            times, segments, gauss, slip, method="rk4", dt=dt)
-        ours[(segments, gauss, slip, dt)] = _row(
-            "softloco", f"{segments} segm., {gauss} pt, v_eps {slip:g}, dt {dt:g}", times,
-            position, velocity, wall, steps, "" if status == "completed" else f"  {status}")
+    for settings in ({}, VERLET_SETTINGS):                        # warm-up (compilation)
+        softloco_snake(times[:31], **settings)
+    ours = {key: _softloco_row(times, key) for key in SOFTLOCO_CASES}
+    verlet = [ours[(20, 1, 1e-2, "verlet", VERLET_DT / 2**k)][0] for k in range(3)]
+    print(f"position Verlet, 20 segments: mean forward velocity at dt, dt/2, dt/4 "
+          f"{verlet[0]:.5f} {verlet[1]:.5f} {verlet[2]:.5f}, observed order in the step "
+          f"{_observed_order(verlet):.2f}")
     for reference in PYELASTICA_CASES[2:]:
         theirs = pyelastica[reference]
-        for key in (SPEED_PAIR[1], (50, 1, 1e-2, 2.5e-4)):
+        for key in (*SPEED_RUNS[1:], (50, 1, 1e-2, "rk4", 2.5e-4)):
             mine = ours[key]
-            print(f"softloco {key[0]} segm. against PyElastica {reference[0]} elem., dt "
+            print(f"softloco {key[0]} segm. {key[3]} against PyElastica {reference[0]} elem., dt "
                   f"{reference[1]:g}, damper {reference[2]:g}: mean forward velocity "
                   f"{mine[0] / theirs[0] - 1.0:+.4f}, wall-time ratio {theirs[2] / mine[2]:.1f}")
 
 
 def speed(rounds, final_time=FINAL_TIME):
-    """The speed pair (:data:`SPEED_PAIR`) and the position-Verlet prototype
-    (:func:`verlet_snake`) run alternately ``rounds`` times over ``final_time`` (s): each
-    round's mean forward velocities, wall times and their ratios, then the median ratios (the
-    machine's load changes between rounds, less within one)."""
-    (n_elem, dt, damping), (segments, gauss, slip, step) = SPEED_PAIR
+    """The runs of :data:`SPEED_RUNS` alternately, ``rounds`` times over ``final_time`` (s):
+    each round's mean forward velocities, wall times and their ratios, then the median ratios
+    (the machine's load changes between rounds, less within one)."""
+    (n_elem, dt, damping), *ours = SPEED_RUNS
     ratios = []
     for k in range(rounds):
         run_times, com, velocity, wall, steps = pyelastica_snake(n_elem, dt, final_time, damping)
         theirs = _row("PyElastica", f"{n_elem} elem., dt {dt:g} s, damper {damping:g}", run_times,
                       com, velocity, wall, steps)
-        if k == 0:
-            softloco_snake(run_times[:31], segments, gauss, slip, method="rk4", dt=step)
-        position, velocity, wall, steps, status = softloco_snake(
-            run_times, segments, gauss, slip, method="rk4", dt=step)
-        ours = _row("softloco", f"{segments} segm., {gauss} pt, v_eps {slip:g}, dt {step:g}",
-                    run_times, position, velocity, wall, steps,
-                    "" if status == "completed" else f"  {status}")
-        if k == 0:
-            verlet_snake(run_times[:3], segments)
-        position, velocity, wall, steps = verlet_snake(run_times, segments)
-        dt_verlet = (run_times[1] - run_times[0]) / 24
-        prototype = _row("prototype", f"{segments} segm., position Verlet, dt {dt_verlet:.3g}",
-                         run_times, position, velocity, wall, steps)
-        ratios.append((theirs[2] / ours[2], theirs[2] / prototype[2]))
-        print(f"  round {k + 1}: wall-time ratio {ratios[-1][0]:.1f} (RK4), "
-              f"{ratios[-1][1]:.1f} (position Verlet prototype)", flush=True)
-    for name, column in (("RK4", 0), ("position Verlet prototype", 1)):
+        if k == 0:                                                # warm-up (compilation)
+            for key in ours:
+                softloco_snake(run_times[:31], key[0], method=key[3], dt=key[4])
+        ratios.append([theirs[2] / _softloco_row(run_times, key)[2] for key in ours])
+        print(f"  round {k + 1}: wall-time ratio "
+              + ", ".join(f"{r:.1f} ({key[3]})" for r, key in zip(ratios[-1], ours, strict=True)),
+              flush=True)
+    for column, key in enumerate(ours):
         values = [r[column] for r in ratios]
-        print(f"speed at equal accuracy, {name}: median wall-time ratio {np.median(values):.1f} "
-              f"over {rounds} rounds (min {min(values):.1f}, max {max(values):.1f})")
+        print(f"speed at equal accuracy, {key[3]} {key[4]:.3g} s: median wall-time ratio "
+              f"{np.median(values):.1f} over {rounds} rounds (min {min(values):.1f}, "
+              f"max {max(values):.1f})")
 
 
 def main():

@@ -209,7 +209,8 @@ def _run_snake(args):
     from softloco.viz import snake as viz
 
     duration = args.duration if args.duration is not None else args.periods * continuum_snake.PERIOD
-    steps = {"dt": args.dt} if args.method == "rk4" else {"rtol": args.rtol, "atol": args.atol}
+    steps = ({"dt": args.dt} if args.method in ("rk4", "verlet")
+             else {"rtol": args.rtol, "atol": args.atol})
     run = continuum_snake.run(duration=duration, method=args.method, **steps,
                               output=_result_file(args, "continuum_snake"),
                               overwrite=args.overwrite)
@@ -374,7 +375,8 @@ def _file_run_parser():
 def _common_run_options(parser, scenario, rtol, method):
     parser.add_argument("--duration", type=float, default=None,
                         help="simulated time, s (default: see --cycles / --periods)")
-    parser.add_argument("--method", default=method, choices=("dopri5", "dop853", "radau", "rk4"),
+    parser.add_argument("--method", default=method,
+                        choices=("dopri5", "dop853", "radau", "rk4", "verlet"),
                         help=f"integrator (default {method})")
     parser.add_argument("--rtol", type=float, default=rtol, help=f"relative tolerance (default {rtol:g})")
     parser.add_argument("--atol", type=float, default=1e-8, help="absolute tolerance (default 1e-8)")

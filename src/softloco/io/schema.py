@@ -161,12 +161,12 @@ TABLES = {
     "simulation": _keys(
         duration=Key(("number",), "simulated time, s", required=True, positive=True),
         method=Key(("string",), "integrator; dop853 by default",
-                   choices=("dop853", "dopri5", "radau", "rk4")),
+                   choices=("dop853", "dopri5", "radau", "rk4", "verlet")),
         rtol=Key(("number",), "relative tolerance; 1e-6 by default", positive=True),
         atol=Key(("number", "vector"), "absolute tolerance: one, or one per component of the "
                                        "state [theta, base twist, q, dq]; 1e-9 by default",
                  positive=True),
-        dt=Key(("number",), "step of rk4 or of adaptive=false, first step otherwise, s",
+        dt=Key(("number",), "step of rk4, verlet or adaptive=false, first step otherwise, s",
                positive=True),
         adaptive=Key(("boolean",), "adapt the step (true by default)"),
         max_step=Key(("number",), "largest step, s", positive=True),
