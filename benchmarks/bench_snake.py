@@ -152,16 +152,16 @@ def _row(code, case, times, position, velocity, wall, steps, status=""):
 
 
 def quick():
-    """Both codes over 0.5 s (the ramp), softloco with the file's method and with position
-    Verlet: the centre of mass's travel and the wall times (compilation included on a first run
+    """Both codes over 0.5 s (the ramp), softloco with the file's method (position Verlet)
+    and with RK4: the centre of mass's travel and the wall times (compilation included on a first run
     of softloco)."""
     duration, dt = 0.5, 1e-4
     times, com, _, wall_e, steps = pyelastica_snake(dt=dt, final_time=duration)
     print(f"quick: {duration} s of the ramp; centre of mass travel (x, z), m")
     print(f"  PyElastica (dt {dt:g})  {com[-1, 0] - com[0, 0]:+.6e} {com[-1, 2] - com[0, 2]:+.6e}"
           f"  wall {wall_e:.2f} s, {steps} steps")
-    for case, segments, settings in (("the file's", 50, {}),
-                                     ("Verlet, 20 segm.", 20, VERLET_SETTINGS)):
+    for case, segments, settings in (("the file's, Verlet", 50, {}),
+                                     ("RK4, 20 segm.", 20, {"method": "rk4", "dt": 1e-3})):
         position, _, wall_s, steps_s, status = softloco_snake(times, segments, **settings)
         print(f"  softloco ({case}) {position[-1, 0] - position[0, 0]:+.6e} "
               f"{position[-1, 2] - position[0, 2]:+.6e}  wall {wall_s:.2f} s, {steps_s} steps, "
@@ -175,7 +175,6 @@ PYELASTICA_CASES = ((50, 1e-4, 2e-3), (50, 5e-5, 2e-3), (50, 1e-4, 0.05), (50, 5
 #: position Verlet's step at 20 segments: 24 steps per sample of PyElastica's example (0.0166 s
 #: apart), 6.92e-4 s, within its bound 2 / omega_max = 7.8e-4 s of the stiffest bending mode
 VERLET_DT = 166e-4 / 24
-VERLET_SETTINGS = {"method": "verlet", "dt": VERLET_DT}
 #: softloco's runs: (segments, contact points per segment, v_eps m/s, method, step s)
 SOFTLOCO_CASES = ((10, 1, 1e-2, "rk4", 5e-4), (20, 1, 1e-2, "rk4", 5e-4),
                   (20, 1, 1e-2, "rk4", 1e-3), (20, 1, 1e-2, "rk4", 1.1e-3),
@@ -183,7 +182,7 @@ SOFTLOCO_CASES = ((10, 1, 1e-2, "rk4", 5e-4), (20, 1, 1e-2, "rk4", 5e-4),
                   (20, 1, 1e-2, "verlet", VERLET_DT / 4),
                   (20, 1, 3e-3, "rk4", 5e-4), (20, 1, 1e-3, "rk4", 2.5e-4),
                   (20, 3, 1e-2, "rk4", 5e-4), (50, 1, 1e-2, "rk4", 2.5e-4),
-                  (50, 1, 1e-2, "verlet", VERLET_DT / 4), (50, 1, 1e-3, "rk4", 1e-4))
+                  (50, 1, 1e-2, "verlet", 1.75e-4), (50, 1, 1e-3, "rk4", 1e-4))
 #: the runs compared for speed at equal accuracy (about 1.5 % from each code's converged value):
 #: PyElastica's example (50 elements, its step 1e-4 s) against softloco's 20 segments at RK4's
 #: largest stable step (1e-3 s; 1.1e-3 s is past the stiffest bending mode's bound) and with
@@ -216,7 +215,7 @@ def full():
         pyelastica[(n_elem, dt, damping)] = _row(
             "PyElastica", f"{n_elem} elem., dt {dt:g} s, damper {damping:g}", run_times, com,
             velocity, wall, steps)
-    for settings in ({}, VERLET_SETTINGS):                        # warm-up (compilation)
+    for settings in ({}, {"method": "rk4", "dt": 1e-3}):          # warm-up (compilation)
         softloco_snake(times[:31], **settings)
     ours = {key: _softloco_row(times, key) for key in SOFTLOCO_CASES}
     verlet = [ours[(20, 1, 1e-2, "verlet", VERLET_DT / 2**k)][0] for k in range(3)]

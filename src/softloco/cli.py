@@ -257,9 +257,10 @@ def _add_snake_command(scenarios):
                     "docs/contact.md compares it with PyElastica).")
     snake.add_argument("--periods", type=float, default=11.01,
                        help="torque-wave periods to simulate (2 s each, default 11.01)")
-    snake.add_argument("--dt", type=float, default=2.5e-4,
-                       help="step of rk4, s (default 2.5e-4; other methods adapt theirs)")
-    _common_run_options(snake, "continuum-snake", 1e-5, "rk4")
+    snake.add_argument("--dt", type=float, default=1.75e-4,
+                       help="step of verlet and rk4, s (default 1.75e-4; other methods adapt "
+                            "theirs)")
+    _common_run_options(snake, "continuum-snake", 1e-5, "verlet")
     snake.set_defaults(handler=_run_snake)
 
 

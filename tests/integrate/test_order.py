@@ -19,9 +19,6 @@ DURATION = 2.0
 STEPS = {"rk4": ((40, 80, 160), (160, 320, 640)), "dopri5": ((40, 80, 160), (160, 320, 640)),
          "radau": ((40, 80, 160), (160, 320, 640)), "dop853": ((18, 27, 40), (24, 36, 54)),
          "verlet": ((400, 800, 1600), (160, 320, 640))}
-#: orders that differ from ORDERS: position Verlet takes the top's gyroscopic accelerations
-#: (which depend on its velocity) at the step's start velocities, so it is first order there
-EXPECTED = {("verlet", 0): 1}
 
 
 def fitted_order(errors, steps):
@@ -52,11 +49,9 @@ def oscillator_error(method, n):
 @pytest.mark.parametrize("problem", [0, 1], ids=["top", "oscillator"])
 def test_order_of_accuracy(method, problem):
     """Free symmetric top on SE(3) (closed-form motion) and a free-floating two-mass spring:
-    the global error at t = 2 s falls like dt^p with p within 0.3 of the method's order
-    (position Verlet: 1 on the top)."""
+    the global error at t = 2 s falls like dt^p with p within 0.3 of the method's order."""
     steps = np.array(STEPS[method][problem])
     error = (top_error, oscillator_error)[problem]
     errors = np.array([error(method, n) for n in steps])
     assert errors[-1] > 1e-13, "errors at round-off level: the fit would be meaningless"
-    expected = EXPECTED.get((method, problem), ORDERS[method])
-    assert abs(fitted_order(errors, steps) - expected) < 0.3, errors
+    assert abs(fitted_order(errors, steps) - ORDERS[method]) < 0.3, errors

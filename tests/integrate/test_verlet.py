@@ -71,12 +71,13 @@ def test_second_order_on_a_conservative_spring():
     assert errors[-1] < 1.2 * Q0 * OMEGA * 5.0 * (h * OMEGA) ** 2 / 24.0, errors
 
 
-def test_first_order_with_a_velocity_damper():
-    """m q'' = -k q - c q': the kick takes the damping force at the step's start velocity, so
-    the error falls 2 times per halving."""
+def test_second_order_with_a_velocity_damper():
+    """m q'' = -k q - c q': the damping force taken at the predicted midpoint velocity keeps the
+    error falling 4 times per halving (PyElastica's kick, at the step's start velocity, would
+    halve it)."""
     steps = np.array([200, 400, 800])
     errors = spring_errors(0.4, steps)
-    assert abs(fitted_order(errors, steps) - 1.0) < 0.15, errors
+    assert abs(fitted_order(errors, steps) - 2.0) < 0.15, errors
 
 
 def pendulum():
@@ -114,7 +115,7 @@ def test_energy_bounded_on_a_pendulum_over_many_periods():
 
 
 @pytest.mark.parametrize("fraction, stable", [(0.95, True), (1.05, False)])
-def test_stability_bound(fraction, stable):
+def test_stability_bound_of_an_undamped_mode(fraction, stable):
     """The undamped spring is stable at h = 0.95 * 2 / omega and diverges at 1.05 * 2 / omega,
     the run stopping with softloco's divergence error."""
     h = fraction * 2.0 / OMEGA
@@ -129,6 +130,27 @@ def test_stability_bound(fraction, stable):
             run()
 
 
+@pytest.mark.parametrize("fraction, stable", [(0.95, True), (1.05, False)])
+def test_stability_bound_of_a_damper(fraction, stable):
+    """A mass on a damper alone (rate c = C / m): the predicted kick's characteristic roots
+    ``r^2 + (3 x / 2 - 1) r - x / 2 = 0``, x = h c, reach -1 at x = 1: stable at h = 0.95 / c,
+    diverging at 1.05 / c."""
+    rate = 0.5
+    b = softloco.ModelBuilder(gravity=(0.0, 0.0, 0.0))
+    b.add_base("base", softloco.RigidInertia(1.0, rotational_inertia=np.eye(3)))
+    b.add_body("mass", "base", softloco.PrismaticJoint((1.0, 0.0, 0.0), damping=rate * MASS),
+               softloco.RigidInertia(MASS, rotational_inertia=np.eye(3) * 1e-3))
+    h = fraction / rate
+    state = softloco.State(np.eye(4), np.zeros(6), np.zeros(1), np.ones(1))
+    run = lambda: softloco.simulate(b.build(), state, 400 * h, method="verlet", dt=h,  # noqa: E731
+                                    fixed_base=True, samples=401)
+    if stable:
+        assert np.abs(run().dq[-1]).max() < 1e-3
+    else:
+        with pytest.raises(softloco.DivergenceError):
+            run()
+
+
 def top_run(dt, duration=20.0):
     return softloco.simulate(symmetric_top(), top_state(), duration, method="verlet", dt=dt,
                              samples=401)
@@ -136,8 +158,8 @@ def top_run(dt, duration=20.0):
 
 def test_free_body_stays_on_se3_and_keeps_its_momentum():
     """A tumbling free top: over 2e4 steps R^T R = I to 1e-13 at every sample; over 2 s its
-    world spatial momentum (an invariant) drifts at first order in the step (the gyroscopic
-    terms depend on the velocity, which the kick takes at the step's start), 2 times less
+    world spatial momentum (an invariant) drifts at second order in the step (the gyroscopic
+    terms, which depend on the velocity, at the predicted midpoint velocity), 4 times less
     per halving."""
     R = top_run(1e-3).base_pose[:, :3, :3]
     assert np.abs(np.einsum("kji,kjl->kil", R, R) - np.eye(3)).max() < 1e-13
@@ -145,8 +167,8 @@ def test_free_body_stays_on_se3_and_keeps_its_momentum():
     for dt in (1e-3, 5e-4):
         momentum = top_run(dt, duration=2.0).spatial_momentum
         drift.append(np.abs(momentum - momentum[0]).max() / np.abs(momentum[0]).max())
-    assert 1.9 < drift[0] / drift[1] < 2.1, drift
-    assert drift[1] < 2e-2, drift
+    assert 3.6 < drift[0] / drift[1] < 4.4, drift
+    assert drift[1] < 1e-4, drift
 
 
 def chain_run(**options):

@@ -48,7 +48,8 @@ class Carry(NamedTuple):
     anchor : (4, 4)     base pose at the current time (the chart origin).
     y : (n,)            state vector in the chart (``theta = y[:6]`` is zero between steps).
     f : (n,)            dy/dt at (t, y); position Verlet: at the last step's midpoint (its
-                        one evaluation; at (t, y) before the first step), which it never reads.
+                        one evaluation; at (t, y) before the first step), from which the
+                        next step predicts its midpoint velocities.
     scalars : (7,)      ``S_*`` entries.
     counters : (11,)    ``C_*`` entries, int64.
     jac : (n, n)        Radau: Jacobian of the right-hand side ((1, 1) for explicit methods).

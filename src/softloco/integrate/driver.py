@@ -478,8 +478,8 @@ def _advance(system, settings, tab, carry, work, samples, records, max_steps, im
             break
         if leapfrog:
             h = min(carry.scalars[S_STEP], settings.t_end - t)
-            carry.counters[C_NFEV] += verlet.step(system, t, carry.anchor, carry.y, h, K[0],
-                                                  y_new)
+            carry.counters[C_NFEV] += verlet.step(system, t, carry.anchor, carry.y, carry.f, h,
+                                                  K[0], y_new)
             recompute_jac = False
         elif implicit:
             h, recompute_jac = _radau_step(system, settings, carry, work, Z, y_new)
