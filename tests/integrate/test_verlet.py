@@ -157,12 +157,12 @@ def top_run(dt, duration=20.0):
 
 
 def test_free_body_stays_on_se3_and_keeps_its_momentum():
-    """A tumbling free top: over 2e4 steps R^T R = I to 1e-13 at every sample; over 2 s its
+    """A tumbling free top: over 2e4 steps R^T R = I to 1e-14 at every sample; over 2 s its
     world spatial momentum (an invariant) drifts at second order in the step (the gyroscopic
     terms, which depend on the velocity, at the predicted midpoint velocity), 4 times less
     per halving."""
     R = top_run(1e-3).base_pose[:, :3, :3]
-    assert np.abs(np.einsum("kji,kjl->kil", R, R) - np.eye(3)).max() < 1e-13
+    assert np.abs(np.einsum("kji,kjl->kil", R, R) - np.eye(3)).max() < 1e-14
     drift = []
     for dt in (1e-3, 5e-4):
         momentum = top_run(dt, duration=2.0).spatial_momentum

@@ -22,8 +22,8 @@ METHOD_VERLET = 4
 #: public names of the methods, as ``simulate(method=...)`` takes them
 METHODS = {"rk4": METHOD_RK4, "dopri5": METHOD_DOPRI5, "dop853": METHOD_DOP853,
            "radau": METHOD_RADAU, "verlet": METHOD_VERLET}
-#: order of each method (position Verlet's with accelerations independent of the velocities;
-#: 1 otherwise: :mod:`softloco.integrate.verlet`)
+#: order of each method (position Verlet's with velocity-dependent forces too, by its predicted
+#: midpoint velocities: :mod:`softloco.integrate.verlet`)
 ORDERS = {"rk4": 4, "dopri5": 5, "dop853": 8, "radau": 5, "verlet": 2}
 #: the methods that take fixed steps only (``dt`` is required)
 FIXED_STEP = ("rk4", "verlet")
