@@ -215,13 +215,15 @@ def full():
         pyelastica[(n_elem, dt, damping)] = _row(
             "PyElastica", f"{n_elem} elem., dt {dt:g} s, damper {damping:g}", run_times, com,
             velocity, wall, steps)
-    for settings in ({}, {"method": "rk4", "dt": 1e-3}):          # warm-up (compilation)
-        softloco_snake(times[:31], **settings)
+    for method, dt in (("rk4", 1e-3), ("verlet", VERLET_DT)):    # warm-up (compilation)
+        softloco_snake(times[:31], 20, method=method, dt=dt)
     ours = {key: _softloco_row(times, key) for key in SOFTLOCO_CASES}
     verlet = [ours[(20, 1, 1e-2, "verlet", VERLET_DT / 2**k)][0] for k in range(3)]
     print(f"position Verlet, 20 segments: mean forward velocity at dt, dt/2, dt/4 "
-          f"{verlet[0]:.5f} {verlet[1]:.5f} {verlet[2]:.5f}, observed order in the step "
-          f"{_observed_order(verlet):.2f}")
+          f"{verlet[0]:.8f} {verlet[1]:.8f} {verlet[2]:.8f}, relative changes per halving "
+          f"{verlet[0] / verlet[1] - 1.0:+.1e} {verlet[1] / verlet[2] - 1.0:+.1e} (observed "
+          f"order {_observed_order(verlet):.2f}; changes below 1e-5 are the floor set by the "
+          f"unresolved bending modes)")
     for reference in PYELASTICA_CASES[2:]:
         theirs = pyelastica[reference]
         for key in (*SPEED_RUNS[1:], (50, 1, 1e-2, "rk4", 2.5e-4)):
