@@ -3,10 +3,11 @@ energy behaviour, its stability bound, the base pose on SE(3), resume and sample
 
 import numpy as np
 import pytest
+import scipy.linalg
 
 import softloco
 import softloco.integrate.runner
-from softloco.integrate import Harmonic
+from softloco.integrate import PD, Harmonic
 from softloco.scenarios.floating_chain import floating_chain_model
 from tests.integrate.systems import symmetric_top, top_state
 from tests.integrate.test_conservation import chain_state
@@ -78,6 +79,25 @@ def test_second_order_with_a_velocity_damper():
     steps = np.array([200, 400, 800])
     errors = spring_errors(0.4, steps)
     assert abs(fitted_order(errors, steps) - 2.0) < 0.15, errors
+
+
+def test_second_order_with_a_pid_state():
+    """A PID (its integral z a controller state, kicked and predicted with the velocities) on
+    the spring: q'' = -(k + kp) q - kd q' - ki z, z' = q, against the exact solution of the
+    linear system: order 2."""
+    kp, kd, ki, duration = 2.0, 0.3, 1.5, 5.0
+    A = np.array([[0.0, 1.0, 0.0], [-(STIFFNESS + kp) / MASS, -kd / MASS, -ki / MASS],
+                  [1.0, 0.0, 0.0]])
+    exact = scipy.linalg.expm(A * duration) @ np.array([Q0, 0.0, 0.0])
+    steps = np.array([100, 200, 400])
+    errors = []
+    for n in steps:
+        trajectory = softloco.simulate(spring_mass(), released(), duration, method="verlet",
+                                       dt=duration / n, fixed_base=True, samples=2,
+                                       torques={"mass": PD(kp, kd, ki=ki)})
+        errors.append(max(abs(trajectory.q[-1, 0] - exact[0]),
+                          abs(trajectory.dq[-1, 0] - exact[1]) / OMEGA))
+    assert abs(fitted_order(np.array(errors), steps) - 2.0) < 0.15, errors
 
 
 def pendulum():
