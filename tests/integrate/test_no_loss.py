@@ -34,10 +34,14 @@ class Late:
         return {"speed": np.array(np.sum(body_twists * body_twists))}
 
 
+#: the step of the fixed-step methods run here (s)
+FIXED_DT = {"verlet": 1e-3}
+
+
 def run(load, output=None, resume=False, method="dop853"):
     model = floating_chain_model()
     return softloco.simulate(model, chain_state(model), 1.0, method=method, rtol=1e-8,
-                             samples=101, max_step=0.02, loads=(load,),
+                             dt=FIXED_DT.get(method), samples=101, max_step=0.02, loads=(load,),
                              motions={"left0": Harmonic(0.2, 2.0, ramp=0.5)},
                              output=output, resume=resume)
 
@@ -60,7 +64,7 @@ def failed(load, path, method="dop853"):
 
 @pytest.fixture(scope="module")
 def reference():
-    return {method: run(Late(), method=method) for method in ("dop853", "radau")}
+    return {method: run(Late(), method=method) for method in ("dop853", "radau", "verlet")}
 
 
 @pytest.fixture
@@ -88,12 +92,13 @@ def test_issue_reproducer_keeps_the_chunk_and_resumes_to_the_full_run(tmp_path, 
 
 
 @pytest.mark.usefixtures("short_chunks")
-@pytest.mark.parametrize("method", ["dop853", "radau"])
+@pytest.mark.parametrize("method", ["dop853", "radau", "verlet"])
 @pytest.mark.parametrize("at_call", [1, 2, 3, 40, 157, 311, 700])
 def test_a_failure_at_any_evaluation_resumes_to_the_full_run(tmp_path, reference, method,
                                                              at_call):
-    """Whatever evaluation raises (the start, a sample, a trial stage, a Jacobian column), the
-    file written then resumes to the uninterrupted run; nothing before the failure is lost."""
+    """Whatever evaluation raises (the start, a sample, a trial stage, a Jacobian column, a
+    Verlet step's midpoint), the file written then resumes to the uninterrupted run; nothing
+    before the failure is lost."""
     path = tmp_path / "run.h5"
     kept = failed(Late(at_call=at_call), path, method)
     assert_same(kept, reference[method], len(kept))
