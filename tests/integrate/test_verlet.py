@@ -171,6 +171,16 @@ def test_stability_bound_of_a_damper(fraction, stable):
             run()
 
 
+def test_the_energy_limit_stops_a_run_at_its_fourth_step():
+    """The energy limit (below the spring's energy from the start) is checked every fourth
+    step: the run stops there, with the energy named, whatever the chunks."""
+    energy = 0.5 * STIFFNESS * Q0**2
+    with pytest.raises(softloco.DivergenceError, match="energy") as info:
+        softloco.simulate(spring_mass(), released(), 1.0, method="verlet", dt=2.0**-7,
+                          fixed_base=True, max_energy=0.5 * energy)
+    assert info.value.quantity == "energy" and info.value.time == 4 * 2.0**-7
+
+
 def top_run(dt, duration=20.0):
     return softloco.simulate(symmetric_top(), top_state(), duration, method="verlet", dt=dt,
                              samples=401)

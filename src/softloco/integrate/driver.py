@@ -62,6 +62,10 @@ from softloco.integrate.tableaus import METHOD_RADAU, METHOD_VERLET
 SAFETY = 0.9
 MIN_FACTOR = 0.2
 MAX_FACTOR = 10.0
+#: position Verlet checks the energy limit every this many steps (and at the end): the
+#: invariants of the whole tree cost 15-20 % of a one-evaluation step, as much per evaluation
+#: as RK4's check after every step of four
+VERLET_ENERGY_EVERY = 4
 
 
 class Settings(NamedTuple):
@@ -366,8 +370,9 @@ def _orthonormalize(g):
 
 
 @numba.njit(cache=True, inline="always")
-def _check_state(system, settings, carry):
-    """Divergence checks on the accepted state: strain and energy limits."""
+def _check_state(system, settings, carry, leapfrog):
+    """Divergence checks on the accepted state: strain and energy limits (position Verlet,
+    ``leapfrog``: the energy every :data:`VERLET_ENERGY_EVERY` steps and at the end)."""
     y = carry.y
     nq = system.nq
     for k in range(system.nv):
@@ -375,6 +380,9 @@ def _check_state(system, settings, carry):
             _diverge(carry, STATUS_STRAIN, Q_START + k, y[Q_START + k])
             return
     limit = carry.scalars[S_MAX_ENERGY]
+    if leapfrog and (carry.counters[C_STEPS] % VERLET_ENERGY_EVERY != 0
+                     and carry.scalars[S_TIME] < settings.t_end):
+        return
     if math.isfinite(limit):
         _, kinetic, potential, elastic = energies(system, carry.anchor, y[6:12],
                                                   y[Q_START:Q_START + nq],
@@ -516,7 +524,7 @@ def _advance(system, settings, tab, carry, work, samples, records, max_steps, im
         carry.y[:] = y_new
         carry.scalars[S_TIME] = t_new
         carry.counters[C_STEPS] += 1
-        _check_state(system, settings, carry)
+        _check_state(system, settings, carry, leapfrog)
         if implicit and recompute_jac and carry.counters[C_STATUS] == STATUS_RUNNING:
             radau.jacobian(system, t_new, carry.anchor, carry.y, carry.f,
                            settings.rtol, settings.atol, carry.jac, carry.counters)
