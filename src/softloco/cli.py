@@ -209,7 +209,8 @@ def _run_snake(args):
     from softloco.viz import snake as viz
 
     duration = args.duration if args.duration is not None else args.periods * continuum_snake.PERIOD
-    steps = {"dt": args.dt} if args.method == "rk4" else {"rtol": args.rtol, "atol": args.atol}
+    steps = ({"dt": args.dt} if args.method in ("rk4", "verlet")
+             else {"rtol": args.rtol, "atol": args.atol})
     run = continuum_snake.run(duration=duration, method=args.method, **steps,
                               output=_result_file(args, "continuum_snake"),
                               overwrite=args.overwrite)
@@ -256,9 +257,10 @@ def _add_snake_command(scenarios):
                     "docs/contact.md compares it with PyElastica).")
     snake.add_argument("--periods", type=float, default=11.01,
                        help="torque-wave periods to simulate (2 s each, default 11.01)")
-    snake.add_argument("--dt", type=float, default=2.5e-4,
-                       help="step of rk4, s (default 2.5e-4; other methods adapt theirs)")
-    _common_run_options(snake, "continuum-snake", 1e-5, "rk4")
+    snake.add_argument("--dt", type=float, default=1.75e-4,
+                       help="step of verlet and rk4, s (default 1.75e-4; other methods adapt "
+                            "theirs)")
+    _common_run_options(snake, "continuum-snake", 1e-5, "verlet")
     snake.set_defaults(handler=_run_snake)
 
 
@@ -374,7 +376,8 @@ def _file_run_parser():
 def _common_run_options(parser, scenario, rtol, method):
     parser.add_argument("--duration", type=float, default=None,
                         help="simulated time, s (default: see --cycles / --periods)")
-    parser.add_argument("--method", default=method, choices=("dopri5", "dop853", "radau", "rk4"),
+    parser.add_argument("--method", default=method,
+                        choices=("dopri5", "dop853", "radau", "rk4", "verlet"),
                         help=f"integrator (default {method})")
     parser.add_argument("--rtol", type=float, default=rtol, help=f"relative tolerance (default {rtol:g})")
     parser.add_argument("--atol", type=float, default=1e-8, help="absolute tolerance (default 1e-8)")

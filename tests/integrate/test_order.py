@@ -17,7 +17,8 @@ from tests.integrate.systems import (
 DURATION = 2.0
 # steps per run (top, oscillator), in each method's asymptotic range and above round-off
 STEPS = {"rk4": ((40, 80, 160), (160, 320, 640)), "dopri5": ((40, 80, 160), (160, 320, 640)),
-         "radau": ((40, 80, 160), (160, 320, 640)), "dop853": ((18, 27, 40), (24, 36, 54))}
+         "radau": ((40, 80, 160), (160, 320, 640)), "dop853": ((18, 27, 40), (24, 36, 54)),
+         "verlet": ((400, 800, 1600), (160, 320, 640))}
 
 
 def fitted_order(errors, steps):
