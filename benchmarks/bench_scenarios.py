@@ -57,9 +57,11 @@ MAV_PAPER_SECONDS_PER_CYCLE = 1.0
 
 
 def _timed(function, **options):
-    start = time.perf_counter()
+    """``(result, wall s, CPU s)`` of ``function(**options)``: the process's CPU time is what
+    the wall time is on a quiet machine (the run is single-threaded), on a loaded one less."""
+    start, cpu = time.perf_counter(), time.process_time()
     result = function(**options)
-    return result, time.perf_counter() - start
+    return result, time.perf_counter() - start, time.process_time() - cpu
 
 
 def _deviation(a, b):
@@ -159,13 +161,13 @@ def bench_fish(fraction, rtol):
     duration = fraction * period
     options = dict(duration=duration)
     dead_fish_kvs.run(duration=0.01, segments=50)                  # compile
-    run, wall = _timed(dead_fish_kvs.run, rtol=rtol, atol=1e-3 * rtol, **options)
+    run, wall, cpu = _timed(dead_fish_kvs.run, rtol=rtol, atol=1e-3 * rtol, **options)
     s = run.trajectory.statistics
     print(f"dead fish, {duration:.3f} s simulated ({fraction:g} vortex period), 50 segments x 6 "
           f"Gauss points, 64 vortices, Radau IIA rtol {rtol:g}:")
-    print(f"  wall {wall:.2f} s ({s.steps} steps, {s.rejected} rejected, {s.rhs_evaluations} "
-          f"evaluations ({s.rhs_evaluations / max(s.steps, 1):.1f} per step), {s.jacobians} "
-          f"Jacobians, {s.lu_decompositions} LU pairs, "
+    print(f"  wall {wall:.2f} s, CPU {cpu:.2f} s ({s.steps} steps, {s.rejected} rejected, "
+          f"{s.rhs_evaluations} evaluations ({s.rhs_evaluations / max(s.steps, 1):.1f} per "
+          f"step), {s.jacobians} Jacobians, {s.lu_decompositions} LU pairs, "
           f"{1e6 * wall / max(s.rhs_evaluations, 1):.0f} us per evaluation); "
           f"{wall / duration:.2f} s of wall time per simulated second")
     per_period = wall / fraction
@@ -187,7 +189,7 @@ def bench_fish(fraction, rtol):
 def bench_mav(cycles, rtol):
     p = mav_hovering.MavParameters.calibrated()
     mav_hovering.run(duration=0.002)                               # compile
-    run, wall = _timed(mav_hovering.run, cycles=cycles, rtol=rtol, atol=1e-3 * rtol)
+    run, wall, cpu = _timed(mav_hovering.run, cycles=cycles, rtol=rtol, atol=1e-3 * rtol)
     reference = mav_hovering.run(cycles=cycles, rtol=1e-10, atol=1e-13)
     position = run.trajectory.base_pose[:, :3, 3]
     error = max(_deviation(position, reference.trajectory.base_pose[:, :3, 3]),
@@ -195,7 +197,8 @@ def bench_mav(cycles, rtol):
     s = run.trajectory.statistics
     print(f"hovering MAV, {cycles:g} flapping cycles ({cycles * p.period:.3f} s simulated), FFA "
           f"wings, DOPRI5 rtol {rtol:g}:")
-    print(f"  wall {wall:.2f} s ({s.steps} steps, {s.rhs_evaluations} evaluations); per cycle "
+    print(f"  wall {wall:.2f} s, CPU {cpu:.2f} s ({s.steps} steps, {s.rhs_evaluations} "
+          f"evaluations); per cycle "
           f"{wall / cycles:.3f} s; paper (MATLAB): < {MAV_PAPER_SECONDS_PER_CYCLE:g} s per cycle; "
           f"target < 0.4 s for 10 cycles: {'met' if wall * 10 / cycles < 0.4 else 'NOT met'} "
           f"({1e6 * wall / max(s.rhs_evaluations, 1):.0f} us per evaluation)")
@@ -212,10 +215,10 @@ def bench_controlled_mav(cycles, rtol):
     control = HoverControl()
     mav_hovering.run("controlled", duration=0.002, control=control)          # compile
     mav_hovering.run("controlled", duration=0.002)
-    run, wall = _timed(mav_hovering.run, parameters="controlled", cycles=cycles, rtol=rtol,
-                       atol=1e-3 * rtol, control=control)
-    free, free_wall = _timed(mav_hovering.run, parameters="controlled", cycles=cycles,
-                             rtol=rtol, atol=1e-3 * rtol)
+    run, wall, cpu = _timed(mav_hovering.run, parameters="controlled", cycles=cycles,
+                            rtol=rtol, atol=1e-3 * rtol, control=control)
+    free, free_wall, _ = _timed(mav_hovering.run, parameters="controlled", cycles=cycles,
+                                rtol=rtol, atol=1e-3 * rtol)
     reference = mav_hovering.run("controlled", cycles=cycles, rtol=1e-10, atol=1e-13,
                                  control=control)
     error = max(_deviation(run.trajectory.base_pose[:, :3, 3],
@@ -223,8 +226,9 @@ def bench_controlled_mav(cycles, rtol):
                 _deviation(run.twist, reference.twist))
     s, f = run.trajectory.statistics, free.trajectory.statistics
     print(f"controlled MAV (hover controller), {cycles:g} cycles, DOPRI5 rtol {rtol:g}:")
-    print(f"  wall {wall:.2f} s ({s.steps} steps, {s.rejected} rejected, {s.rhs_evaluations} "
-          f"evaluations, {1e6 * wall / max(s.rhs_evaluations, 1):.0f} us per evaluation); "
+    print(f"  wall {wall:.2f} s, CPU {cpu:.2f} s ({s.steps} steps, {s.rejected} rejected, "
+          f"{s.rhs_evaluations} evaluations, {1e6 * wall / max(s.rhs_evaluations, 1):.0f} us per "
+          f"evaluation); "
           f"target < 0.5 s for 10 cycles: {'met' if wall * 10 / cycles < 0.5 else 'NOT met'} "
           f"(ratio {wall * 10 / cycles / 0.5:.2f})")
     print(f"  the same variant open loop: wall {free_wall:.2f} s ({f.steps} steps, {f.rejected} "
@@ -236,14 +240,15 @@ def bench_controlled_mav(cycles, rtol):
 def bench_eel(cycles, rtol):
     p = eel_swimming.EelParameters()
     eel_swimming.run(duration=0.01, segments=30)                    # compile
-    run, wall = _timed(eel_swimming.run, cycles=cycles, segments=30, rtol=rtol, atol=1e-3 * rtol)
+    run, wall, cpu = _timed(eel_swimming.run, cycles=cycles, segments=30, rtol=rtol,
+                            atol=1e-3 * rtol)
     s = run.trajectory.statistics
     per_cycle = s.wall_time / cycles
     print(f"swimming eel, {cycles:g} cycles ({cycles * p.period:.2f} s simulated), 30 segments x 4 "
           f"Gauss points, Radau IIA rtol {rtol:g}:")
     print(f"  integration {s.wall_time:.2f} s ({s.steps} steps, {s.rhs_evaluations} evaluations, "
           f"{1e6 * s.wall_time / max(s.rhs_evaluations, 1):.0f} us per evaluation); run with its "
-          f"metrics {wall:.2f} s")
+          f"metrics {wall:.2f} s (CPU {cpu:.2f} s)")
     print(f"  per cycle {per_cycle:.3f} s against the period {p.period:g} s: "
           f"{p.period / per_cycle:.1f}x faster than real time; target faster than real time: "
           f"{'met' if per_cycle < p.period else 'NOT met'}", flush=True)
