@@ -10,9 +10,10 @@ machine (install excluded).
 
 With ``--profile`` the cold run records Numba's compile events (``numba.core.event``) and
 prints the functions whose compilation took longest (exclusive of the functions they compile
-in turn), the share of the total spent inside LLVM (optimisation and machine code; the rest is
-Numba's typing and lowering, in Python) and the functions compiled more than once (several
-specialisations).
+in turn, with the part of it inside LLVM), the share of the total spent inside LLVM
+(optimisation and machine code; the rest is Numba's typing and lowering, in Python) and the
+functions compiled more than once (several specialisations). ``--revision REV`` measures an
+earlier commit instead of HEAD (before and after a change, from the same script).
 
 Usage::
 
@@ -20,6 +21,7 @@ Usage::
     python benchmarks/bench_cold_start.py --profile    # and where the compilation goes
     python benchmarks/bench_cold_start.py --speed 3    # and the warm simulation's time, 3 runs
     python benchmarks/bench_cold_start.py --quick      # smoke run (CI): 'softloco demo', short
+    python benchmarks/bench_cold_start.py --revision 906a115   # an earlier commit (before/after)
 
 ``--speed N`` then runs the command N more times from the warm cache without its figures and
 prints the time the simulation itself took in each (the compiled code's speed: an
@@ -46,17 +48,19 @@ profile = sys.argv[1] == "1"
 if profile:
     from numba.core import event
     stack, exclusive, count = [], collections.Counter(), collections.Counter()
+    in_llvm = collections.Counter()        # of a function's exclusive time, the part in LLVM
 
     class Recorder(event.Listener):
         def on_start(self, ev):
-            stack.append([time.process_time(), 0.0])
+            stack.append([time.process_time(), 0.0, 0.0])
 
         def on_end(self, ev):
-            start, children = stack.pop()
+            start, children, llvm_spent = stack.pop()
             spent = time.process_time() - start
             function = ev.data["dispatcher"].py_func
             name = f"{function.__module__}.{function.__qualname__}"
             exclusive[name] += spent - children
+            in_llvm[name] += llvm_spent
             count[name] += 1
             if stack:
                 stack[-1][1] += spent
@@ -68,7 +72,10 @@ if profile:
             self.since = time.process_time()
 
         def on_end(self, ev):
-            self.total += time.process_time() - self.since
+            spent = time.process_time() - self.since
+            self.total += spent
+            if stack:
+                stack[-1][2] += spent
 
     event.register("numba:compile", Recorder())
     llvm = LLVMTime()
@@ -76,9 +83,9 @@ if profile:
 from softloco.cli import main
 code = main(sys.argv[2:])
 if profile:
-    print("compilation (CPU s, exclusive), the 25 longest:", file=sys.stderr)
+    print("compilation (CPU s, exclusive; of which in LLVM), the 25 longest:", file=sys.stderr)
     for name, spent in exclusive.most_common(25):
-        print(f"  {spent:7.2f} s  x{count[name]}  {name}", file=sys.stderr)
+        print(f"  {spent:7.2f} s ({in_llvm[name]:6.2f})  x{count[name]}  {name}", file=sys.stderr)
     print(f"  total {sum(exclusive.values()):.1f} s in {sum(count.values())} compilations, "
           f"of which {llvm.total:.1f} s in LLVM", file=sys.stderr)
     several = sorted(name for name in count if count[name] > 1 and name.startswith("softloco"))
@@ -88,9 +95,12 @@ sys.exit(code)
 """
 
 
-def fresh_copy(folder):
-    """Clone this repository's HEAD into ``folder`` (committed sources only, no caches)."""
+def fresh_copy(folder, revision=None):
+    """Clone this repository's HEAD (or ``revision``) into ``folder`` (committed sources only,
+    no caches)."""
     subprocess.run(["git", "clone", "--quiet", str(ROOT), str(folder)], check=True)
+    if revision:
+        subprocess.run(["git", "-C", str(folder), "checkout", "--quiet", revision], check=True)
     return folder
 
 
@@ -121,6 +131,8 @@ def main():
     parser.add_argument("--profile", action="store_true", help="where the compilation goes")
     parser.add_argument("--speed", type=int, default=0, metavar="N",
                         help="N warm runs without figures: the simulation's time")
+    parser.add_argument("--revision", metavar="REV",
+                        help="measure this commit instead of HEAD (a before/after pair)")
     args = parser.parse_args()
     if args.quick and args.speed:
         parser.error("--speed times the README's command, not the --quick demo")
@@ -128,9 +140,10 @@ def main():
                  else ["run", "mav-hovering"])
     with tempfile.TemporaryDirectory() as folder:
         folder = Path(folder)
-        source = fresh_copy(folder / "softloco")
+        source = fresh_copy(folder / "softloco", args.revision)
         cache = folder / "numba-cache"
-        print(f"softloco {' '.join(arguments)}: fresh clone of {ROOT.name}, empty Numba cache; "
+        print(f"softloco {' '.join(arguments)}: fresh clone of {ROOT.name} "
+              f"at {args.revision or 'HEAD'}, empty Numba cache; "
               f"load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores")
         cold_wall, cold_cpu, _, err = timed_run(source, cache, arguments, folder, args.profile)
         warm_wall, warm_cpu, report, _ = timed_run(source, cache, arguments, folder)
