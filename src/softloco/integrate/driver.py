@@ -293,10 +293,14 @@ def _solve_stages(system, settings, carry, work, h, Z, scale, newton_tol):
                              carry.scalars[S_STEP_PREV], Z)
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True)
 def _radau_step(system, settings, carry, work, Z, y_new):
     """One accepted Radau step from carry's (t, y) (Radau IIA, as in SciPy's ``Radau``);
-    returns (h, recompute the Jacobian), h = 0 on failure. ``Z`` (3, n) gets the stages."""
+    returns (h, recompute the Jacobian), h = 0 on failure. ``Z`` (3, n) gets the stages.
+
+    Called, not inlined: Numba inlines before it prunes the branches of the other method
+    families, so an inlined step would be inlined, typed and then discarded in the explicit
+    loop (docs/design.md, compilation time)."""
     t, y, counters = carry.scalars[S_TIME], carry.y, carry.counters
     n = y.shape[0]
     rtol, atol = settings.rtol, settings.atol

@@ -44,13 +44,13 @@ from softloco.spatial.action import compose_into
 from softloco.spatial.lie import exp_se3, log_se3
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True)
 def step(system, t, anchor, y, f_previous, h, f, y_new):
     """One position-Verlet step of size h (s) from ``(t, y)`` (n,), ``y[:6] = 0`` in the chart
     of ``anchor`` (4, 4), ``f_previous`` (n,) the previous step's midpoint derivative (at the
     start: the derivative at ``(t, y)``): writes the derivative at this step's midpoint into
     ``f`` (n,) and the new state, in the same chart, into ``y_new`` (n,). Returns the
-    evaluations made (1)."""
+    evaluations made (1). Called, not inlined, as ``driver._radau_step`` (why there)."""
     nq = system.nq
     half = 0.5 * h
     stage = np.empty_like(y)
