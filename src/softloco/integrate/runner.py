@@ -261,7 +261,9 @@ class _Run:
     def __init__(self, model, system, python, loads, point_rows, settings, sample_times,
                  metadata, fingerprint, controller_names):
         self.model, self.system, self.python, self.settings = model, system, python, settings
+        #: the controller states: their names and the offset of their block in the state vector
         self.controller_names = controller_names
+        self.controller_start = Q_START + model.nq + model.nv
         self.reporting = [load for load in loads if hasattr(load, "report")]
         self.point_rows = point_rows         # the compiled loads' rows (to name flow errors)
         self.metadata, self.fingerprint = metadata, fingerprint
@@ -315,7 +317,7 @@ class _Run:
         return Trajectory(
             time=self.samples.times[:k].copy(), base_pose=self.samples.pose[:k].copy(),
             base_twist=self.samples.y[:k, 6:12].copy(), **series,
-            controller_state=self.samples.y[:k, Q_START + self.model.nq + self.model.nv:].copy(),
+            controller_state=self.samples.y[:k, self.controller_start:].copy(),
             load_reports=reports, statistics=statistics, status=status, message=message,
             metadata=self.metadata, body_names=self.model.body_names,
             coordinate_names=coordinate_names(self.model),

@@ -448,7 +448,6 @@ def read_checkpoint(path, run):
     if trajectory.controller_names != run.controller_names:
         raise _fail(path, f"the checkpoint's controller states {trajectory.controller_names} "
                           f"are not this run's {run.controller_names}")
-    run.samples.y[:k, run.samples.y.shape[1] - len(run.controller_names):] = \
-        trajectory.controller_state
+    run.samples.y[:k, run.controller_start:] = trajectory.controller_state
     run.reports = {name: list(array) for name, array in trajectory.load_reports.items()}
     run.reported = k
