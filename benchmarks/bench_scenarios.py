@@ -264,7 +264,7 @@ def main():
     bench_fish(0.1 if args.quick else 1.0, rtol=1e-5)
     bench_mav(1 if args.quick else 10, rtol=1e-6)
     bench_eel(1 if args.quick else 10, rtol=1e-6)
-    for rtol in (1e-6, 1e-5):          # the command line's default, and the goal's tolerance
+    for rtol in (1e-5, 1e-6):          # the controlled run's default, and the open-loop run's
         bench_controlled_mav(1 if args.quick else 10, rtol=rtol)
 
 

@@ -373,13 +373,14 @@ def _file_run_parser():
     return parser
 
 
-def _common_run_options(parser, scenario, rtol, method):
+def _common_run_options(parser, scenario, rtol, method, rtol_help=None):
     parser.add_argument("--duration", type=float, default=None,
                         help="simulated time, s (default: see --cycles / --periods)")
     parser.add_argument("--method", default=method,
                         choices=("dopri5", "dop853", "radau", "rk4", "verlet"),
                         help=f"integrator (default {method})")
-    parser.add_argument("--rtol", type=float, default=rtol, help=f"relative tolerance (default {rtol:g})")
+    parser.add_argument("--rtol", type=float, default=rtol,
+                        help=f"relative tolerance (default {rtol_help or format(rtol, 'g')})")
     parser.add_argument("--atol", type=float, default=1e-8, help="absolute tolerance (default 1e-8)")
     parser.add_argument("--out", default=f"out/{scenario}",
                         help=f"output folder (default out/{scenario})")
@@ -436,7 +437,8 @@ def _add_run_commands(commands):
                      help="add the wings' added mass (geometrically exact wings only)")
     mav.add_argument("--tethered", action="store_true",
                      help="hold the body still (measure the lift of the flapping wings)")
-    _common_run_options(mav, "mav-hovering", 1e-6, "dopri5")
+    _common_run_options(mav, "mav-hovering", None, "dopri5",
+                        rtol_help="1e-5 under the hover controller, 1e-6 with --open-loop")
     mav.set_defaults(handler=_run_mav)
     fish = scenarios.add_parser(
         "dead-fish-kvs", help="a dead fish swimming upstream in a Karman vortex street",

@@ -125,6 +125,13 @@ class MavParameters:
         as_float_array(self.initial_twist, (6,), "initial_twist", ModelError)
 
 
+# DOPRI5's default relative tolerances. Under the hover controller 1e-5 changes none of the
+# printed figures: over 25 cycles, against an rtol 1e-10 run, the cycle-mean pitch and altitude
+# deviations move by 2.8e-3 deg and 2e-7 m, the rocking, stroke and twist by < 1e-4 deg
+# (docs/reproduction.md, speed), at 1131 steps instead of 1800 per 10 cycles.
+RTOL_OPEN_LOOP = 1e-6
+RTOL_CONTROLLED = 1e-5
+
 PARAMETER_SETS = {"paper": MavParameters.paper, "calibrated": MavParameters.calibrated,
                   "controlled": MavParameters.controlled}
 
@@ -302,7 +309,7 @@ def metrics(p, model, trajectory, stroke, twist):
 
 def run(parameters="calibrated", duration=None, cycles=10, wing_model="ffa", segments=10,
         torsion_modes=1, coefficients="paper", rotational=False, added_mass=False, tethered=False,
-        method="dopri5", rtol=1e-6, atol=1e-9, samples_per_cycle=40, output=None, progress=None,
+        method="dopri5", rtol=None, atol=1e-9, samples_per_cycle=40, output=None, progress=None,
         overwrite=False, control=None):
     """Simulate the hovering MAV; returns a :class:`MavRun`.
 
@@ -311,7 +318,8 @@ def run(parameters="calibrated", duration=None, cycles=10, wing_model="ffa", seg
     (``torsion_modes`` per wing) or 'gea' (``segments`` per wing); aerodynamic options as
     :class:`QuasiSteadyAerodynamics`;
     ``tethered`` holds the body still at its initial pose (a force-balance experiment); integrator
-    options as :func:`softloco.simulate`; ``output`` an HDF5 result file (written even if the
+    options as :func:`softloco.simulate` (``rtol`` defaults to :data:`RTOL_OPEN_LOOP`, or to
+    :data:`RTOL_CONTROLLED` under ``control``); ``output`` an HDF5 result file (written even if the
     run diverges; ``overwrite`` as :func:`softloco.simulate`); ``control`` a
     :class:`~softloco.scenarios.mav_control.HoverControl` flies the MAV under feedback through
     its stroke (its figures join the metrics), None (the default) open loop, as the paper.
@@ -320,6 +328,8 @@ def run(parameters="calibrated", duration=None, cycles=10, wing_model="ffa", seg
     if not isinstance(p, MavParameters):
         raise field_error(ModelError, "parameters", parameters, "must be a name or MavParameters")
     duration = cycles * p.period if duration is None else float(duration)
+    if rtol is None:
+        rtol = RTOL_OPEN_LOOP if control is None else RTOL_CONTROLLED
     model = build_model(p, wing_model, segments, torsion_modes)
     samples = max(2, int(round(duration * p.frequency * samples_per_cycle)) + 1)
     state = initial_state(model, p)
