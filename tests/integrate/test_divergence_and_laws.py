@@ -107,29 +107,64 @@ def test_torque_laws_spring_pd_and_python_give_the_analytic_oscillator():
         assert np.abs(trajectory.q[:, 0] - exact(trajectory.time)).max() < 1e-8
 
 
+def _free_body():
+    """A free rigid body of 1 kg (frame at its centre of mass), no gravity, tumbling."""
+    b = softloco.ModelBuilder(gravity=(0.0, 0.0, 0.0))
+    b.add_base("body", softloco.RigidInertia(1.0, rotational_inertia=np.diag([1.0, 2.0, 3.0])))
+    state = softloco.State(np.eye(4), np.array([0, 0, 0, 0.5, 0.2, -0.3]), np.zeros(0),
+                           np.zeros(0))
+    return b.build(), state
+
+
+class _WorldPush:
+    """A constant world-frame force on body 0; at its first call, runs ``nested`` (a
+    function) first: a simulation inside a load, as a user's load may do."""
+
+    def __init__(self, force, nested=None):
+        self.force, self.nested, self.inner = np.asarray(force, dtype=float), nested, None
+
+    def wrenches(self, t, model, poses, body_twists, q, dq):
+        if self.nested is not None and self.inner is None:
+            self.inner = self.nested()
+        wrench = np.zeros((model.nb, 6))
+        wrench[0, :3] = poses[0, :3, :3].T @ self.force   # body frame
+        return wrench, None
+
+
 def test_a_load_pushes_a_free_body_as_newton_says():
     """A constant world-frame force F on a free body (frame at its centre of mass):
     p(t) = F t^2 / (2 m); the load's report is recorded at every sample."""
     force, mass = np.array([0.3, -0.1, 0.2]), 1.0
 
-    class Push:
-        def wrenches(self, t, model, poses, body_twists, q, dq):
-            wrench = np.zeros((model.nb, 6))
-            wrench[0, :3] = poses[0, :3, :3].T @ force   # body frame
-            return wrench, None
-
+    class Push(_WorldPush):
         def report(self, t, model, poses, body_twists, q, dq):
             return {"push": force.copy()}
 
-    b = softloco.ModelBuilder(gravity=(0.0, 0.0, 0.0))
-    b.add_base("body", softloco.RigidInertia(mass, rotational_inertia=np.diag([1.0, 2.0, 3.0])))
-    state = softloco.State(np.eye(4), np.array([0, 0, 0, 0.5, 0.2, -0.3]), np.zeros(0),
-                           np.zeros(0))
-    trajectory = softloco.simulate(b.build(), state, 2.0, loads=[Push()], rtol=1e-10,
+    model, state = _free_body()
+    trajectory = softloco.simulate(model, state, 2.0, loads=[Push(force)], rtol=1e-10,
                                    atol=1e-12, samples=11)
     expected = np.outer(trajectory.time**2 / (2 * mass), force)
     assert np.abs(trajectory.base_pose[:, :3, 3] - expected).max() < 1e-8
     assert trajectory.load_reports["push"].shape == (11, 3)
+
+
+def test_a_run_inside_a_python_load_leaves_the_outer_run_its_own_loads():
+    """A Python load that runs a simulation of its own (with another Python load) at its first
+    call: after it, the outer run still calls its own load (each run's calls into Python go to
+    its own inputs); both follow p(t) = F t^2 / (2 m) with their own forces."""
+    model, state = _free_body()
+    inner_force, outer_force = np.array([-0.4, 0.0, 0.1]), np.array([0.3, -0.1, 0.2])
+
+    def nested():
+        return softloco.simulate(model, state, 1.0, loads=[_WorldPush(inner_force)],
+                                 rtol=1e-10, atol=1e-12, samples=5)
+
+    outer_load = _WorldPush(outer_force, nested)
+    outer = softloco.simulate(model, state, 2.0, loads=[outer_load], rtol=1e-10, atol=1e-12,
+                              samples=11)
+    for trajectory, force in ((outer, outer_force), (outer_load.inner, inner_force)):
+        expected = np.outer(trajectory.time**2 / 2.0, force)
+        assert np.abs(trajectory.base_pose[:, :3, 3] - expected).max() < 1e-8
 
 
 @pytest.mark.parametrize("call, fragment", [

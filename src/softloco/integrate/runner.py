@@ -47,7 +47,6 @@ from softloco.integrate.system import (
     Q_START,
     PythonInputs,
     RunSystem,
-    activate,
     state_size,
 )
 from softloco.integrate.tableaus import FIXED_STEP, METHOD_RADAU, METHODS, ORDERS, tableau
@@ -324,17 +323,19 @@ class _Run:
             controller_names=self.controller_names, model=self.model)
 
 
-def run_system(model, compiled, point_loads, python_loads, fixed_base):
+def run_system(model, compiled, point_loads, python_loads, fixed_base, python_key=0):
     """The :class:`~softloco.integrate.system.RunSystem` (what the compiled right-hand side
     reads) of a run of ``model`` with the compiled laws ``compiled``
     (:func:`~softloco.integrate.laws.compile_laws`), the point loads ``point_loads``
     (:func:`~softloco.loads.points.compile_point_loads`), ``python_loads`` True if Python loads
-    are called too, and the base clamped or not (``fixed_base``); its work arrays are new."""
+    are called too, the base clamped or not (``fixed_base``) and the key of the run's
+    :class:`~softloco.integrate.system.PythonInputs` (0: nothing in Python); its work arrays
+    are new."""
     points = model.point_table
     return RunSystem(model.data, Workspace(model).data, points, model.modal_index,
                      np.asarray(model.gravity, dtype=float), point_loads,
                      new_point_motion(points), new_point_scratch(points.body.shape[0]),
-                     compiled.table, compiled.imposed, bool(fixed_base),
+                     compiled.table, compiled.imposed, bool(fixed_base), int(python_key),
                      len(compiled.python_laws), bool(python_loads or compiled.python_torques),
                      bool(python_loads or np.any(point_loads.added != 0.0)),
                      model.nq, model.nv, compiled.controller_states)
@@ -436,7 +437,7 @@ def simulate(model, initial_state, duration, *, method="dop853", rtol=1e-6, atol
             raise field_error(StateError, "loads", load, "each load needs a wrenches() method")
     point_loads, python_loads, point_rows = compile_point_loads(model, loads)
     python = PythonInputs(model, compiled.python_laws, compiled.python_torques, python_loads)
-    system = run_system(model, compiled, point_loads, bool(python_loads), fixed_base)
+    system = run_system(model, compiled, point_loads, bool(python_loads), fixed_base, python.key)
     settings = _settings(model, system, duration, method, rtol, atol, dt, adaptive, max_step,
                          min_step, max_energy, max_strain)
     if checkpoint_every is not None and output is None:
@@ -505,7 +506,6 @@ def _integrate(run, progress, output, checkpoint_every):
     carry, settings = run.carry, run.settings
     bar = _progress_bar(progress, settings.t_end - carry.scalars[S_TIME])
     steps_per_chunk, last_checkpoint, shown = 16, time.perf_counter(), 0.0
-    activate(run.python)
     with _Interrupt() as interrupt:
         consistent = _copied(carry)
         try:

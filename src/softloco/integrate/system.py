@@ -39,7 +39,8 @@ loop's entry point, one per method family (:func:`softloco.integrate.driver.adva
 :func:`softloco.integrate.driver.advance_radau`), which compiles that family's steps only.
 """
 
-import threading
+import itertools
+import weakref
 from typing import NamedTuple
 
 import numba
@@ -82,6 +83,8 @@ class RunSystem(NamedTuple):
     laws : LawTable         compiled motion and torque laws.
     imposed : (nv,) bool    coordinates whose motion is imposed.
     fixed_base : bool       True: d eta_0/dt = 0 (a clamp, or a uniformly moving base).
+    python_key : int        the run's :class:`PythonInputs` (its ``key``; 0: none), which the
+                            compiled code's calls into Python look up.
     python_laws : int       number of :class:`UserMotion` laws (evaluated in Python).
     python_forces : bool    True if loads or :class:`UserTorque` laws must be called.
     added_inertia : bool    True if a load may add inertia (a point load with a nonzero added
@@ -103,6 +106,7 @@ class RunSystem(NamedTuple):
     laws: tuple
     imposed: np.ndarray
     fixed_base: bool
+    python_key: int
     python_laws: int
     python_forces: bool
     added_inertia: bool
@@ -122,15 +126,26 @@ def controller_start(system):
     return Q_START + system.nq + system.nv
 
 
+#: key -> the live :class:`PythonInputs` of that key (an entry goes with its run)
+_PYTHON_INPUTS = weakref.WeakValueDictionary()
+_KEYS = itertools.count(1)
+
+
 class PythonInputs:
     """The Python side of a run: :class:`UserMotion` laws, :class:`UserTorque` laws and loads
-    (the interface of :mod:`softloco.loads`)."""
+    (the interface of :mod:`softloco.loads`).
+
+    Each has its own ``key`` (an int >= 1), which the run's :class:`RunSystem` carries into
+    compiled code; the compiled code's calls into Python find these inputs by it, so runs
+    nested in a Python load or running in other threads each call their own."""
 
     def __init__(self, model, python_laws=(), python_torques=(), loads=()):
         self.model = model
         self.python_laws = tuple(python_laws)
         self.python_torques = tuple(python_torques)
         self.loads = tuple(loads)
+        self.key = next(_KEYS)
+        _PYTHON_INPUTS[self.key] = self
 
     def motion_values(self, t):
         """(P, 3) values ``r, r_dot, r_ddot`` of the Python time laws at ``t``."""
@@ -157,35 +172,27 @@ class PythonInputs:
                 np.zeros((0, 0, 0)) if modal is None else modal)
 
 
-_ACTIVE = threading.local()
+def _python_motion_values(key, t):
+    return _PYTHON_INPUTS[key].motion_values(t)
 
 
-def activate(python_inputs):
-    """Make ``python_inputs`` the Python side of the compiled right-hand side in this thread."""
-    _ACTIVE.inputs = python_inputs
-
-
-def _python_motion_values(t):
-    return _ACTIVE.inputs.motion_values(t)
-
-
-def _python_forces(t, poses, body_twists, base_pose, base_twist, q, dq):
-    return _ACTIVE.inputs.forces(t, poses, body_twists, base_pose, base_twist, q, dq)
+def _python_forces(key, t, poses, body_twists, base_pose, base_twist, q, dq):
+    return _PYTHON_INPUTS[key].forces(t, poses, body_twists, base_pose, base_twist, q, dq)
 
 
 @numba.njit(cache=True)
-def _call_python_motions(t):
+def _call_python_motions(key, t):
     with numba.objmode(values="float64[:, :]"):
-        values = _python_motion_values(t)
+        values = _python_motion_values(key, t)
     return values
 
 
 @numba.njit(cache=True)
-def _call_python_forces(t, poses, twists, base_pose, base_twist, q, dq):
+def _call_python_forces(key, t, poses, twists, base_pose, base_twist, q, dq):
     with numba.objmode(wrench="float64[:, :]", added="float64[:, :, :]", extra="float64[:]",
                        modal="float64[:, :, :]"):
-        wrench, added, extra, modal = _python_forces(t, poses, twists, base_pose, base_twist,
-                                                     q, dq)
+        wrench, added, extra, modal = _python_forces(key, t, poses, twists, base_pose,
+                                                     base_twist, q, dq)
     return wrench, added, extra, modal
 
 
@@ -214,7 +221,8 @@ def joint_inputs(system, t, base_pose, base_twist, q, dq, z, z_rate):
     states ``z`` (nc,); writes the rates of the joint controllers' states into ``z_rate``
     (nc,)."""
     laws = system.laws
-    python_values = _call_python_motions(t) if system.python_laws > 0 else np.empty((0, 3))
+    python_values = (_call_python_motions(system.python_key, t) if system.python_laws > 0
+                     else np.empty((0, 3)))
     values = np.empty((laws.law_kind.shape[0], 3))
     time_law_values(laws, python_values, t, values)
     _with_motion_control(laws.motion_control, laws, values, t, base_pose, base_twist, z, z_rate)
@@ -256,7 +264,7 @@ def _loads(system, t, base_pose, base_twist, q, dq, tau):
         tau += force
     if system.python_forces:        # copies: a Python load may keep what it is given
         python_wrench, python_added, extra, python_modal = _call_python_forces(
-            t, poses.copy(), twists.copy(), base_pose, base_twist, q, dq)
+            system.python_key, t, poses.copy(), twists.copy(), base_pose, base_twist, q, dq)
         tau += extra
         _add_into(wrench, python_wrench)
         _add_into(added, python_added)
