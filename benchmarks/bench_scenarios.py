@@ -167,7 +167,8 @@ def bench_fish(fraction, rtol):
           f"Gauss points, 64 vortices, Radau IIA rtol {rtol:g}:")
     print(f"  wall {wall:.2f} s, CPU {cpu:.2f} s ({s.steps} steps, {s.rejected} rejected, "
           f"{s.rhs_evaluations} evaluations ({s.rhs_evaluations / max(s.steps, 1):.1f} per "
-          f"step), {s.jacobians} Jacobians, {s.lu_decompositions} LU pairs, "
+          f"step), {s.jacobians} Jacobians (whole or their velocity columns), "
+          f"{s.lu_decompositions} LU pairs, "
           f"{1e6 * wall / max(s.rhs_evaluations, 1):.0f} us per evaluation); "
           f"{wall / duration:.2f} s of wall time per simulated second")
     per_period = wall / fraction

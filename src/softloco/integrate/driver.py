@@ -284,7 +284,7 @@ def _solve_stages(system, settings, carry, work, h, Z, scale, newton_tol):
         converged, iterations, rate = radau.solve_collocation(
             system, carry.scalars[S_TIME], carry.anchor, carry.y, h, Z, scale,
             newton_tol, carry.jac, work, counters)
-        if converged or counters[C_JAC_CURRENT] == 1:
+        if converged or counters[C_JAC_CURRENT] == radau.JAC_FULL:
             return converged, iterations, rate
         radau.jacobian(system, carry.scalars[S_TIME], carry.anchor, carry.y,
                        carry.f, settings.rtol, settings.atol, carry.jac, counters)
@@ -296,7 +296,13 @@ def _solve_stages(system, settings, carry, work, h, Z, scale, newton_tol):
 @numba.njit(cache=True)
 def _radau_step(system, settings, carry, work, Z, y_new):
     """One accepted Radau step from carry's (t, y) (Radau IIA, as in SciPy's ``Radau``);
-    returns (h, recompute the Jacobian), h = 0 on failure. ``Z`` (3, n) gets the stages.
+    returns (h, refresh), h = 0 on failure, ``refresh`` the part of the Jacobian to recompute
+    at the step's end (``radau.JAC_STALE``: none). ``Z`` (3, n) gets the stages.
+
+    The Jacobian is refreshed when Newton took more than 2 iterations at a rate above 1e-3
+    (SciPy's criterion): its velocity columns first; the whole of it if the step that used
+    freshly refreshed velocity columns still converged slowly, or if Newton fails to converge
+    with a Jacobian not wholly computed at the step's start (:func:`_solve_stages`).
 
     Called, not inlined: Numba inlines before it prunes the branches of the other method
     families, so an inlined step would be inlined, typed and then discarded in the explicit
@@ -347,17 +353,20 @@ def _radau_step(system, settings, carry, work, Z, y_new):
             rejected = True
             counters[C_REJECTED] += 1
             continue
-        recompute_jac = iterations > 2 and rate > 1e-3
+        refresh = radau.JAC_STALE
+        if iterations > 2 and rate > 1e-3:
+            refresh = (radau.JAC_FULL if counters[C_JAC_CURRENT] == radau.JAC_VELOCITIES
+                       else radau.JAC_VELOCITIES)
         factor = min(MAX_FACTOR, safety * radau.predict_factor(h_abs, h_abs_old, error,
                                                                  error_old))
-        if not recompute_jac and factor < 1.2:
+        if refresh == radau.JAC_STALE and factor < 1.2:
             factor = 1.0
         else:
             work.valid[0] = 0
         carry.scalars[S_STEP_OLD] = carry.scalars[S_STEP]
         carry.scalars[S_ERROR_OLD] = error
         carry.scalars[S_STEP] = h_abs * factor
-        return h, recompute_jac
+        return h, refresh
 
 
 @numba.njit(cache=True)
@@ -492,12 +501,12 @@ def _advance(system, settings, tab, carry, work, samples, records, max_steps, im
             h = min(carry.scalars[S_STEP], settings.t_end - t)
             carry.counters[C_NFEV] += verlet.step(system, t, carry.anchor, carry.y, carry.f, h,
                                                   K[0], y_new)
-            recompute_jac = False
+            refresh = radau.JAC_STALE
         elif implicit:
-            h, recompute_jac = _radau_step(system, settings, carry, work, Z, y_new)
+            h, refresh = _radau_step(system, settings, carry, work, Z, y_new)
         else:
             h = _explicit_step(system, settings, tab, carry, K, y_new)
-            recompute_jac = False
+            refresh = radau.JAC_STALE
         if h == 0.0:
             break
         bad = _first_nonfinite(y_new)
@@ -520,7 +529,7 @@ def _advance(system, settings, tab, carry, work, samples, records, max_steps, im
             carry.f[:] = value
             carry.counters[C_HAVE_SOL] = 1
             carry.scalars[S_STEP_PREV] = h
-            carry.counters[C_JAC_CURRENT] = 0
+            carry.counters[C_JAC_CURRENT] = radau.JAC_STALE
         else:
             carry.f[:] = K[tab.b.shape[0]]
             carry.f[0:6] = y_new[6:12]   # d theta/dt = eta_0 at theta = 0
@@ -529,8 +538,10 @@ def _advance(system, settings, tab, carry, work, samples, records, max_steps, im
         carry.scalars[S_TIME] = t_new
         carry.counters[C_STEPS] += 1
         _check_state(system, settings, carry, leapfrog)
-        if implicit and recompute_jac and carry.counters[C_STATUS] == STATUS_RUNNING:
-            radau.jacobian(system, t_new, carry.anchor, carry.y, carry.f,
-                           settings.rtol, settings.atol, carry.jac, carry.counters)
+        if implicit and refresh != radau.JAC_STALE and \
+                carry.counters[C_STATUS] == STATUS_RUNNING:
+            radau.jacobian(system, t_new, carry.anchor, carry.y, carry.f, settings.rtol,
+                           settings.atol, carry.jac, carry.counters,
+                           refresh == radau.JAC_VELOCITIES)
         if t_new >= settings.t_end and carry.counters[C_STATUS] == STATUS_RUNNING:
             carry.counters[C_STATUS] = STATUS_FINISHED

@@ -44,25 +44,50 @@ _EPS = np.finfo(np.float64).eps
 _SQRT_EPS = math.sqrt(_EPS)
 
 
+#: values of ``counters[C_JAC_CURRENT]``: the Jacobian was not computed at the current state,
+#: computed there whole, or only its velocity columns were (its position columns are older)
+JAC_STALE = 0
+JAC_FULL = 1
+JAC_VELOCITIES = 2
+
+
 @numba.njit(cache=True, inline="always")
-def jacobian(system, t, anchor, y, f, rtol, atol, jac, counters):
-    """Structured Jacobian (n, n) of dy/dt at (t, y), theta = 0, written into ``jac``."""
+def _is_position(col, nq):
+    """True for the columns of the positions (theta, q) of the state."""
+    return col < 6 or Q_START <= col < Q_START + nq
+
+
+@numba.njit(cache=True, inline="always")
+def jacobian(system, t, anchor, y, f, rtol, atol, jac, counters, velocities_only=False):
+    """Structured Jacobian (n, n) of dy/dt at (t, y), theta = 0, written into ``jac``.
+
+    ``velocities_only``: recompute the kinematic rows and the columns of the velocities
+    (eta_0, dq, z) only, keeping the position columns of ``jac`` (n - 6 - nq evaluations
+    instead of n). On the dead fish in the vortex street the velocity columns are where the
+    Jacobian changes (the hydrodynamic forces' dependence on the relative velocity): over one
+    to three samples of the run they move the Newton contraction rate by 1e-3 to 6e-3, the
+    position columns by 3e-5 to 1.4e-4.
+    """
     n = y.shape[0]
     nq = system.nq
-    jac[:, :] = 0.0
+    if not velocities_only:
+        jac[:, :] = 0.0
+        for r in range(6):
+            jac[r, 6 + r] = 1.0
+        for k in range(system.nv):
+            if not system.imposed[k]:
+                jac[Q_START + k, Q_START + nq + k] = 1.0
     half_ad = -0.5 * ad(y[6:12])
     for r in range(6):
-        jac[r, 6 + r] = 1.0
         for col in range(6):
             jac[r, col] = half_ad[r, col]
-    for k in range(system.nv):
-        if not system.imposed[k]:
-            jac[Q_START + k, Q_START + nq + k] = 1.0
     perturbed = y.copy()
     fp = np.empty(n)
     for col in range(n):
         if Q_START <= col < Q_START + 2 * nq and system.imposed[(col - Q_START) % nq]:
             continue   # imposed coordinates: the right-hand side does not depend on them
+        if velocities_only and _is_position(col, nq):
+            continue
         delta = _SQRT_EPS * max(abs(y[col]), atol[col] / rtol)
         perturbed[col] = y[col] + delta
         delta = perturbed[col] - y[col]
@@ -74,7 +99,7 @@ def jacobian(system, t, anchor, y, f, rtol, atol, jac, counters):
         for r in range(Q_START + nq, n):
             jac[r, col] = (fp[r] - f[r]) / delta
     counters[C_NJEV] += 1
-    counters[C_JAC_CURRENT] = 1
+    counters[C_JAC_CURRENT] = JAC_VELOCITIES if velocities_only else JAC_FULL
 
 
 @numba.njit(cache=True, inline="always")
