@@ -23,6 +23,7 @@ The compiled form is :class:`PointTable` (``Model.point_table``); ``Model.point_
 each set's name (the body's or the beam's) to its :class:`PointSet`.
 """
 
+import functools
 from dataclasses import dataclass, replace
 from typing import NamedTuple
 
@@ -32,9 +33,19 @@ from softloco.errors import ModelError, field_error
 from softloco.validation import as_float_array, as_rigid_transform
 
 
+@functools.lru_cache(maxsize=64)
+def _unit_gauss_legendre(n):
+    """The n-point Gauss-Legendre rule on [-1, 1], read-only (NumPy's ``leggauss`` costs about
+    90 us, and a model asks for the same rule once per segment)."""
+    x, w = np.polynomial.legendre.leggauss(n)
+    x.setflags(write=False)
+    w.setflags(write=False)
+    return x, w
+
+
 def gauss_legendre(a, b, n):
     """Abscissae and weights (n,) of the n-point Gauss-Legendre rule on [a, b]."""
-    x, w = np.polynomial.legendre.leggauss(n)
+    x, w = _unit_gauss_legendre(n)
     return 0.5 * (b - a) * x + 0.5 * (a + b), 0.5 * (b - a) * w
 
 
