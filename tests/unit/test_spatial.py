@@ -609,6 +609,18 @@ def test_coefficients_high_precision(theta):
             assert abs(a - b) <= tol * abs(b), (name, k, a, b)
 
 
+@pytest.mark.parametrize("theta", COEF_THETAS)
+def test_exponential_joint_coefficients_high_precision(theta):
+    """The exponential joint's one evaluation of every coefficient (its series branch derives
+    a1, a2, b1, b2 from A, B, C, a3, a4, b3, b4 by identities) against the same reference."""
+    tol = 6e-16 if theta < lie._THETA_SERIES else 4e-15
+    ref = _coef_reference(theta)
+    got = lie.exponential_coefficients(theta * theta)
+    for name, values in zip(("abc", "tangent", "tangent_dy"), got, strict=True):
+        for k, (a, b) in enumerate(zip(values, ref[name], strict=True)):
+            assert abs(a - b) <= tol * abs(b), (name, k, a, b)
+
+
 def test_coefficients_at_zero():
     """Exact limits at theta = 0 (no 0/0): T -> I - ad/2 + ad^2/6 - ad^3/24 + ad^4/120 etc."""
     assert lie._coef_abc(0.0) == (1.0, 0.5, 1.0 / 6.0)

@@ -519,23 +519,27 @@ def _free_three_dof(K, C, IA, pA, S, U, u, D_inv, c, Ia, pa, j, s, q, dq, tau_im
             ratio = min(ratio, diagonal / magnitude)
         elif magnitude == 0.0:
             ratio = 0.0
-    l00 = l10 = l20 = l11 = l21 = l22 = math.nan
-    if ratio > PIVOT_TOLERANCE:  # Cholesky k = L L^T, pivots relative to their diagonal
-        l00 = math.sqrt(k00)
-        l10, l20 = k01 / l00, k02 / l00
+    # Cholesky k = L L^T with the reciprocals i_aa = 1 / l_aa (three divisions, no other: a
+    # division costs several products), each pivot judged against its diagonal entry by a
+    # product and divided only to report a singular one
+    l10 = l20 = l21 = i00 = i11 = i22 = math.nan
+    if ratio > PIVOT_TOLERANCE:
+        i00 = 1.0 / math.sqrt(k00)
+        l10, l20 = k01 * i00, k02 * i00
         pivot = k11 - l10 * l10
-        ratio = pivot / k11
-        if ratio > PIVOT_TOLERANCE:
-            l11 = math.sqrt(pivot)
-            l21 = (k12 - l20 * l10) / l11
+        if pivot <= PIVOT_TOLERANCE * k11:
+            ratio = pivot / k11
+        else:
+            i11 = 1.0 / math.sqrt(pivot)
+            l21 = (k12 - l20 * l10) * i11
             pivot = k22 - l20 * l20 - l21 * l21
-            ratio = min(ratio, pivot / k22)
-            if ratio > PIVOT_TOLERANCE:
-                l22 = math.sqrt(pivot)
+            if pivot <= PIVOT_TOLERANCE * k22:
+                ratio = pivot / k22
+            else:
+                i22 = 1.0 / math.sqrt(pivot)
     if ratio <= PIVOT_TOLERANCE:
         raise SingularInertiaError(j, ratio)
-    i00, i11, i22 = 1.0 / l00, 1.0 / l11, 1.0 / l22                    # L^-1
-    i10 = -l10 * i00 * i11
+    i10 = -l10 * i00 * i11                                              # L^-1
     i21 = -l21 * i11 * i22
     i20 = -(l20 * i00 + l21 * i10) * i22
     e00, e01, e02 = i00 * i00 + i10 * i10 + i20 * i20, i10 * i11 + i20 * i21, i20 * i22

@@ -50,6 +50,12 @@ from softloco.spatial.action import ad_twist_into
 _THETA_SERIES = 2.5
 _Y_SERIES = _THETA_SERIES * _THETA_SERIES
 _N_SERIES = 24
+# The series of A, B, C, a1..a4 and their y-derivatives are those of sines and cosines: the
+# coefficient of y^j falls as 1 / (2j + 1)!, so at t = 2.5 the terms from y^16 on are below
+# 1e-23 of the first (y^16 / 33! = 6e-25), and 16 terms give them to the same ulp as 24 (measured
+# against the decimal reference of tests/unit/test_spatial.py: 2.1e-16 relative either way,
+# for 2.5 times fewer products).
+_N_ENTIRE = 16
 
 # Row indices into _SERIES (one row per coefficient, column j = coefficient of y^j).
 _A, _B, _C, _D = 0, 1, 2, 3  # sin t/t, (1-cos t)/t^2, (t-sin t)/t^3, (1-(t/2)cot(t/2))/t^2
@@ -109,12 +115,19 @@ _SERIES = _series_table(_N_SERIES)
 
 
 @numba.njit(cache=True, inline="always")
-def _horner(row, y):
-    """Sum of the series ``row`` of _SERIES at y (Horner, highest power first)."""
+def _horner(row, y, terms=_N_SERIES):
+    """Sum of the first ``terms`` terms of the series ``row`` of _SERIES at y (Horner, highest
+    power first)."""
     r = 0.0
-    for j in range(_N_SERIES - 1, -1, -1):
+    for j in range(terms - 1, -1, -1):
         r = r * y + _SERIES[row, j]
     return r
+
+
+@numba.njit(cache=True, inline="always")
+def _entire(row, y):
+    """The series ``row`` of a sine-and-cosine coefficient at y, to :data:`_N_ENTIRE` terms."""
+    return _horner(row, y, _N_ENTIRE)
 
 
 @numba.njit(cache=True, inline="always")
@@ -133,7 +146,7 @@ def _abc_closed(y, t, s, c, sh):
 def _coef_abc(y):
     """(A, B, C) = (sin t / t, (1 - cos t) / t^2, (t - sin t) / t^3) at y = t^2."""
     if y < _Y_SERIES:
-        return _horner(_A, y), _horner(_B, y), _horner(_C, y)
+        return _entire(_A, y), _entire(_B, y), _entire(_C, y)
     t, s, c, sh = _trig(y)
     return _abc_closed(y, t, s, c, sh)
 
@@ -152,7 +165,7 @@ def _coef_d(y):
 def _coef_tangent(y):
     """(a1, a2, a3, a4) of T = I + a1 ad + a2 ad^2 + a3 ad^3 + a4 ad^4 at y = t^2."""
     if y < _Y_SERIES:
-        return _horner(_A1, y), _horner(_A2, y), _horner(_A3, y), _horner(_A4, y)
+        return _entire(_A1, y), _entire(_A2, y), _entire(_A3, y), _entire(_A4, y)
     t, s, c, sh = _trig(y)
     return _tangent_closed(y, t, s, c, sh)
 
@@ -171,7 +184,7 @@ def _tangent_closed(y, t, s, c, sh):
 def _coef_tangent_dy(y):
     """(b1, b2, b3, b4) = d(a1, a2, a3, a4)/dy at y = t^2 (note b1 = y b3, b2 = y b4)."""
     if y < _Y_SERIES:
-        return _horner(_B1, y), _horner(_B2, y), _horner(_B3, y), _horner(_B4, y)
+        return _entire(_B1, y), _entire(_B2, y), _entire(_B3, y), _entire(_B4, y)
     t, s, c, sh = _trig(y)
     return _tangent_dy_closed(y, t, s, c, sh)
 
@@ -194,7 +207,12 @@ def exponential_coefficients(y):
     sines and cosine: what an exponential joint needs (its pose, motion subspace and the
     subspace's rate)."""
     if y < _Y_SERIES:
-        return _coef_abc(y), _coef_tangent(y), _coef_tangent_dy(y)
+        # seven series instead of eleven: the rotation block of T, I + alpha W + beta W^2, is
+        # the tangent of SO(3), so alpha = a1 - y a3 = -B and beta = a2 - y a4 = C, and
+        # b1 = y b3, b2 = y b4 (as in the closed forms)
+        A, B, C = _entire(_A, y), _entire(_B, y), _entire(_C, y)
+        a3, a4, b3, b4 = _entire(_A3, y), _entire(_A4, y), _entire(_B3, y), _entire(_B4, y)
+        return (A, B, C), (y * a3 - B, C + y * a4, a3, a4), (y * b3, y * b4, b3, b4)
     t, s, c, sh = _trig(y)
     return (_abc_closed(y, t, s, c, sh), _tangent_closed(y, t, s, c, sh),
             _tangent_dy_closed(y, t, s, c, sh))
@@ -483,7 +501,7 @@ def tangent_so3_rate_into(w, w_dot, out):
     y_dot = 2.0 * (w[0] * w_dot[0] + w[1] * w_dot[1] + w[2] * w_dot[2])
     _, _, C = _coef_abc(y)
     if y < _Y_SERIES:
-        dB, dC = _horner(_DB, y), _horner(_DC, y)
+        dB, dC = _entire(_DB, y), _entire(_DC, y)
     else:
         t = math.sqrt(y)
         dB = (t * math.sin(t) - 2.0 * (1.0 - math.cos(t))) / (2.0 * y * y)
