@@ -111,8 +111,8 @@ def _any_exponential(joint_kind):
 
 @numba.njit(cache=True)
 def exponential_joint_motions(model, ws, q, dq):
-    """Relative poses ``exp_g``, body-frame motion subspaces ``exp_S`` and ``exp_nu = dS/dt dq``
-    of every exponential joint (rows of other joints untouched).
+    """Relative poses ``joint_g``, body-frame motion subspaces ``joint_S`` and
+    ``joint_nu = dS/dt dq`` of every exponential joint (rows of other joints untouched).
 
     ``g = placement @ exp((offset + B q)^)``, ``S_local = T(offset + B q) B`` and
     ``nu_local = dT/dt B dq`` (T the right tangent operator of SE(3)), T and dT/dt in 3x3
@@ -121,7 +121,7 @@ def exponential_joint_motions(model, ws, q, dq):
     """
     joint_kind, joint_dof, v_start = model.joint_kind, model.joint_dof, model.v_start
     psi, psi_dot, exp_psi = ws.psi, ws.psi_dot, ws.exp_psi
-    exp_g, exp_S, exp_nu = ws.exp_g, ws.exp_S, ws.exp_nu
+    joint_g, joint_S, joint_nu = ws.joint_g, ws.joint_S, ws.joint_nu
     basis, offset, placement = model.joint_basis, model.joint_offset, model.joint_placement
     for j in range(1, joint_kind.shape[0]):
         if joint_kind[j] != JOINT_EXPONENTIAL:
@@ -136,9 +136,9 @@ def exponential_joint_motions(model, ws, q, dq):
         # one evaluation of the trigonometric coefficients serves the pose, T and dT/dt
         abc, a, b = exponential_coefficients(psi[3] * psi[3] + psi[4] * psi[4] + psi[5] * psi[5])
         exp_se3_with_into(psi, abc, exp_psi)
-        compose_into(placement[j], exp_psi, exp_g[j])
-        tangent_se3_columns_into(psi, a, B, d, exp_S[j])          # T(psi) B, 3x3 blocks
-        tangent_se3_rate_blocks_into(psi, psi_dot, a, b, exp_nu[j])
+        compose_into(placement[j], exp_psi, joint_g[j])
+        tangent_se3_columns_into(psi, a, B, d, joint_S[j])          # T(psi) B, 3x3 blocks
+        tangent_se3_rate_blocks_into(psi, psi_dot, a, b, joint_nu[j])
 @numba.njit(cache=True, inline="always")
 def joint_motion_into(kind, placement, basis, q, g_rel, S_local, nu_local):
     """Relative pose, motion subspace and velocity-product acceleration of a fixed, revolute or
@@ -164,7 +164,8 @@ def joint_motion_into(kind, placement, basis, q, g_rel, S_local, nu_local):
         # placement @ exp(q b^), b = (0, w): rotation by theta = |w| q about a = w / |w|,
         # exp(theta a^) = cos I + sin a^ + (1 - cos) a a^T
         norm = math.sqrt(basis[3, 0] ** 2 + basis[4, 0] ** 2 + basis[5, 0] ** 2)
-        a0, a1, a2 = basis[3, 0] / norm, basis[4, 0] / norm, basis[5, 0] / norm
+        inverse = 1.0 / norm
+        a0, a1, a2 = basis[3, 0] * inverse, basis[4, 0] * inverse, basis[5, 0] * inverse
         cos, sin = math.cos(norm * q[0]), math.sin(norm * q[0])
         vers = 1.0 - cos
         r00, r01, r02 = cos + vers * a0 * a0, vers * a0 * a1 - sin * a2, vers * a0 * a2 + sin * a1
@@ -235,10 +236,9 @@ def kinematics_pass(model, ws, base_pose, base_twist, q, dq):
         model.joint_kind
     has_modal, modal_index = model.has_modal, model.modal_index
     poses, V, S, c, distal, V_distal = ws.poses, ws.V, ws.S, ws.c, ws.distal, ws.V_distal
-    relative, scratch, arm, g_rel, S_local = ws.relative, ws.scratch, ws.arm, ws.g_rel, \
-        ws.S_local
-    body_twist, body_pose, nu_local = ws.body_twist, ws.body_pose, ws.nu_local
-    exp_g, exp_S, exp_nu = ws.exp_g, ws.exp_S, ws.exp_nu
+    relative, scratch, arm = ws.relative, ws.scratch, ws.arm
+    body_twist, body_pose = ws.body_twist, ws.body_pose
+    joint_g, joint_S, joint_nu = ws.joint_g, ws.joint_S, ws.joint_nu
     joint_placement, joint_basis = model.joint_placement, model.joint_basis
     if _any_exponential(joint_kind):
         exponential_joint_motions(model, ws, q, dq)
@@ -253,12 +253,13 @@ def kinematics_pass(model, ws, base_pose, base_twist, q, dq):
     for j in range(parent.shape[0]):
         if j > 0:
             i, d, s = parent[j], joint_dof[j], v_start[j]
-            if joint_kind[j] == JOINT_EXPONENTIAL:      # from exponential_joint_motions
-                relative_pose, subspace, rate = exp_g[j], exp_S[j], exp_nu[j]
-            else:
+            # every joint's motion in its rows of joint_g, joint_S, joint_nu (exponential
+            # joints': from exponential_joint_motions): one array for each, where choosing
+            # between a joint's rows and a scratch array cost about 10 ns per body
+            if joint_kind[j] != JOINT_EXPONENTIAL:
                 joint_motion_into(joint_kind[j], joint_placement[j], joint_basis[j],
-                                  q[s:s + d], g_rel, S_local, nu_local)
-                relative_pose, subspace, rate = g_rel, S_local, nu_local
+                                  q[s:s + d], joint_g[j], joint_S[j], joint_nu[j])
+            relative_pose, subspace, rate = joint_g[j], joint_S[j], joint_nu[j]
             modal_parent = has_modal and modal_index[i, 0] > 0
             compose_into(distal[i] if modal_parent else poses[i], relative_pose,
                          poses[j])                                                  # eq. 51
@@ -311,7 +312,8 @@ PIVOT_TOLERANCE = 1e-12
 @numba.njit(cache=True, inline="always")
 def _spd_inverse(D, n, out, L, L_inv):
     """out[:n, :n] = D[:n, :n]^-1 for a symmetric positive definite D, by Cholesky
-    (D = L L^T, D^-1 = L^-T L^-1: exactly symmetric). ``L`` and ``L_inv`` are (n, n) scratch.
+    (D = L L^T, D^-1 = L^-T L^-1: exactly symmetric). ``L`` and ``L_inv`` are (n, n) scratch
+    (L's strict lower triangle and L^-1 are written).
 
     Returns the smallest pivot relative to its diagonal entry, ``min_k L_kk^2 / D_kk`` (1 for a
     diagonal D, about 1 / cond for a badly coupled one). At or below :data:`PIVOT_TOLERANCE`, D
@@ -326,19 +328,21 @@ def _spd_inverse(D, n, out, L, L_inv):
         if ratio <= PIVOT_TOLERANCE:
             return ratio
         smallest = min(smallest, ratio)
-        L[k, k] = math.sqrt(pivot)
+        # L's diagonal is not needed, only its reciprocal (the diagonal of L^-1): one division
+        # per column instead of one per entry (a division costs several products)
+        reciprocal = 1.0 / math.sqrt(pivot)
+        L_inv[k, k] = reciprocal
         for r in range(k + 1, n):
             value = D[r, k]
             for m in range(k):
                 value -= L[r, m] * L[k, m]
-            L[r, k] = value / L[k, k]
+            L[r, k] = value * reciprocal
     for col in range(n):                      # L^-1, lower triangular
-        L_inv[col, col] = 1.0 / L[col, col]
         for r in range(col + 1, n):
             value = 0.0
             for m in range(col, r):
                 value -= L[r, m] * L_inv[m, col]
-            L_inv[r, col] = value / L[r, r]
+            L_inv[r, col] = value * L_inv[r, r]
     for r in range(n):                        # (L^-T L^-1)_rc, one triangle mirrored
         for col in range(r, n):
             value = 0.0

@@ -22,8 +22,8 @@ V                   (nb, 6)           twists
 body_twist          (nb, 6)           eta_j, body frame
 S                   (nv, 6)           joint motion subspaces, one row per coordinate
 c                   (nb, 6)           velocity-product accelerations nu_j (eq. 55)
-exp_g, exp_S,       (nb, 4, 4),       relative pose, body-frame subspace and ``dS/dt dq`` of
-exp_nu              (nb, 6, 6), (nb, 6)  exponential joints
+joint_g, joint_S,   (nb, 4, 4),       every joint's relative pose, body-frame motion subspace
+joint_nu            (nb, 6, 6), (nb, 6)  and ``dS/dt dq`` (zero but for exponential joints)
 tip_h, tip_J,       (nb, 4, 4),       tip section of modal bodies in their floating frame:
 tip_J_dot_dr        (nb, 6, NE), (nb, 6)  pose, Jacobian, ``dJ/dt dr``
 distal, V_distal    (nb, 4, 4), (nb, 6)  tip section pose (base-centred) and twist (about p_j)
@@ -79,14 +79,14 @@ class WorkspaceData(structref.StructRefProxy):
 structref.define_boxing(WorkspaceDataType, WorkspaceData)
 
 _ARRAYS = {
-    1: ("base_acceleration", "ddq", "tau", "u", "nu_local", "relative", "twist", "momentum",
+    1: ("base_acceleration", "ddq", "tau", "u", "relative", "twist", "momentum",
         "wrench", "pa", "pa_parent", "gamma", "scratch", "arm", "a", "f", "psi", "psi_dot"),
-    2: ("V", "body_twist", "S", "c", "exp_nu", "tip_J_dot_dr", "V_distal", "c_tip", "pA", "U",
-        "D_inv", "e", "A", "A_distal", "body_wrench", "body_acceleration", "S_local", "D", "W",
-        "L", "L_inv", "Ia", "Ia_parent", "added", "g_rel", "exp_psi", "work3", "L_modal",
+    2: ("V", "body_twist", "S", "c", "joint_nu", "tip_J_dot_dr", "V_distal", "c_tip", "pA", "U",
+        "D_inv", "e", "A", "A_distal", "body_wrench", "body_acceleration", "D", "W",
+        "L", "L_inv", "Ia", "Ia_parent", "added", "exp_psi", "work3", "L_modal",
         "L_inv_modal", "base_inverse", "modal_W", "modal_vector"),
-    3: ("poses", "body_pose", "exp_g", "exp_S", "tip_h", "tip_J", "distal", "S_tip", "IA", "Mc",
-        "m", "m_inv"),
+    3: ("poses", "body_pose", "joint_g", "joint_S", "tip_h", "tip_J", "distal", "S_tip", "IA",
+        "Mc", "m", "m_inv"),
 }
 #: the inputs of a call that gives none (never written): no coordinate imposed or every joint
 #: coordinate imposed (bool, nv), zero coordinates and twist, no wrench or added inertia
@@ -122,7 +122,6 @@ def new_workspace_data(model, nb, nv, NE, joint_coordinates):
     ws.ddq = np.zeros(nv)
     ws.tau = np.zeros(nv)
     ws.u = np.zeros(nv)
-    ws.nu_local = np.zeros(6)
     ws.relative = np.zeros(6)
     ws.twist = np.zeros(6)
     ws.momentum = np.zeros(6)
@@ -140,7 +139,7 @@ def new_workspace_data(model, nb, nv, NE, joint_coordinates):
     ws.body_twist = np.zeros((nb, 6))
     ws.S = np.zeros((nv, 6))
     ws.c = np.zeros((nb, 6))
-    ws.exp_nu = np.zeros((nb, 6))
+    ws.joint_nu = np.zeros((nb, 6))
     ws.tip_J_dot_dr = np.zeros((nb, 6))
     ws.V_distal = np.zeros((nb, 6))
     ws.c_tip = np.zeros((nb, 6))
@@ -152,7 +151,6 @@ def new_workspace_data(model, nb, nv, NE, joint_coordinates):
     ws.A_distal = np.zeros((nb, 6))
     ws.body_wrench = np.zeros((nb, 6))
     ws.body_acceleration = np.zeros((nb, 6))
-    ws.S_local = np.zeros((6, 6))
     ws.D = np.zeros((6, 6))
     ws.W = np.zeros((6, 6))
     ws.L = np.zeros((6, 6))
@@ -160,7 +158,6 @@ def new_workspace_data(model, nb, nv, NE, joint_coordinates):
     ws.Ia = np.zeros((6, 6))
     ws.Ia_parent = np.zeros((6, 6))
     ws.added = np.zeros((6, 6))
-    ws.g_rel = np.zeros((4, 4))
     ws.exp_psi = np.zeros((4, 4))
     ws.work3 = np.zeros((7, 3))
     ws.modal_W = np.zeros((6, NE))
@@ -170,8 +167,8 @@ def new_workspace_data(model, nb, nv, NE, joint_coordinates):
     ws.base_inverse = np.zeros((6, 6))
     ws.poses = np.zeros((nb, 4, 4))
     ws.body_pose = np.zeros((nb, 4, 4))
-    ws.exp_g = np.zeros((nb, 4, 4))
-    ws.exp_S = np.zeros((nb, 6, 6))
+    ws.joint_g = np.zeros((nb, 4, 4))
+    ws.joint_S = np.zeros((nb, 6, 6))
     ws.tip_h = np.zeros((nb, 4, 4))
     ws.tip_J = np.zeros((nb, 6, NE))
     ws.distal = np.zeros((nb, 4, 4))
