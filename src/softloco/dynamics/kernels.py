@@ -79,18 +79,23 @@ def _copy_pose(source, out):
 @numba.njit(cache=True, inline="always")
 def _rotate_twist_into(g, x, out):
     """out = Ad(R) x, R the rotation of the pose g (its translation not used): a twist or
-    wrench (6,) from the axes of g into the reference axes, about the same point."""
+    wrench (6,) from the axes of g into the reference axes, about the same point. Its inputs
+    are read into locals first (:func:`~softloco.spatial.action.compose_into` says why)."""
+    x0, x1, x2, x3, x4, x5 = x[0], x[1], x[2], x[3], x[4], x[5]
     for r in range(3):
-        out[r] = g[r, 0] * x[0] + g[r, 1] * x[1] + g[r, 2] * x[2]
-        out[3 + r] = g[r, 0] * x[3] + g[r, 1] * x[4] + g[r, 2] * x[5]
+        g0, g1, g2 = g[r, 0], g[r, 1], g[r, 2]
+        out[r] = g0 * x0 + g1 * x1 + g2 * x2
+        out[3 + r] = g0 * x3 + g1 * x4 + g2 * x5
 
 
 @numba.njit(cache=True, inline="always")
 def _unrotate_twist_into(g, x, out):
     """out = Ad(R)^-1 x = Ad(R)^T x (R as in :func:`_rotate_twist_into`)."""
+    x0, x1, x2, x3, x4, x5 = x[0], x[1], x[2], x[3], x[4], x[5]
     for r in range(3):
-        out[r] = g[0, r] * x[0] + g[1, r] * x[1] + g[2, r] * x[2]
-        out[3 + r] = g[0, r] * x[3] + g[1, r] * x[4] + g[2, r] * x[5]
+        g0, g1, g2 = g[0, r], g[1, r], g[2, r]
+        out[r] = g0 * x0 + g1 * x1 + g2 * x2
+        out[3 + r] = g0 * x3 + g1 * x4 + g2 * x5
 
 
 @numba.njit(cache=True, inline="always")
@@ -446,11 +451,13 @@ def _free_single_dof(K, C, IA, pA, S, U, u, D_inv, c, Ia, pa, j, s, q, dq, tau_i
     magnitude = 0.0
     u_s = tau_imposed[s] - K[s, 0] * q[s] - C[s, 0] * dq[s]
     U_c = 0.0
-    for r in range(6):
-        value, bias = 0.0, 0.0
-        for col in range(6):
-            value += IA[j, r, col] * S[s, col]
-            bias += IA[j, r, col] * c[j, col]
+    s0, s1, s2, s3, s4, s5 = S[s, 0], S[s, 1], S[s, 2], S[s, 3], S[s, 4], S[s, 5]
+    c0, c1, c2, c3, c4, c5 = c[j, 0], c[j, 1], c[j, 2], c[j, 3], c[j, 4], c[j, 5]
+    for r in range(6):         # S and c in locals: not reloaded after each store to U and pa
+        m0, m1, m2, m3, m4, m5 = IA[j, r, 0], IA[j, r, 1], IA[j, r, 2], IA[j, r, 3], \
+            IA[j, r, 4], IA[j, r, 5]
+        value = m0 * s0 + m1 * s1 + m2 * s2 + m3 * s3 + m4 * s4 + m5 * s5
+        bias = m0 * c0 + m1 * c1 + m2 * c2 + m3 * c3 + m4 * c4 + m5 * c5
         U[s, r] = value
         pa[r] = pA[j, r] + bias
         k += S[s, r] * value
