@@ -32,7 +32,9 @@ loaded by other work.
 ``--passes`` prints instead where a call's time goes, per size: the passes run one after the
 other in a compiled loop (kinematics, then + body terms, + articulated, + base acceleration,
 + accelerations, + the interbody wrenches), the compiled entry of the public call (input
-checks included) in a compiled loop and called from Python, and the public call. The compiled
+checks included) in a compiled loop and called from Python, and the public call; for inverse
+dynamics with the base acceleration imposed, its two passes (kinematics and ``inverse_pass``)
+in a compiled loop and the public inverse call with a workspace. The compiled
 loops compile at Numba's level, softloco's own entry at its lower one (``_compile_level``), so
 the differences are indications.
 
@@ -378,6 +380,15 @@ def _passes(count, stage, model, ws, base_pose, base_twist, q, dq, free, zeros, 
 
 
 @numba.njit
+def _inverse_passes(count, model, ws, base_pose, base_twist, q, dq, ddq, base_ddq):
+    """``count`` runs of the inverse dynamics' two passes (kinematics, then the recursive
+    Newton-Euler pass), every output written, as the public inverse call runs them."""
+    for _ in range(count):
+        kernels.kinematics_pass(model, ws, base_pose, base_twist, q, dq)
+        kernels.inverse_pass(model, ws, q, dq, ddq, base_ddq, NO_WRENCH, NO_INERTIA, True)
+
+
+@numba.njit
 def _entries(count, address, base_pose, base_twist, q, dq, tau, zero_twist):
     """``count`` calls of the public forward call's compiled entry (checks included)."""
     for _ in range(count):
@@ -399,13 +410,20 @@ def pass_costs(n, joint, repeat, min_time):
     functions = {name: stage_function(k) for k, name in enumerate(STAGES)}
     functions["entry, compiled loop"] = lambda: _entries(loop, ws.address, *arrays, tau,
                                                          ws.zero_twist)
+    acceleration = rng.normal(size=6 + model.nv)
+    ddq, base_ddq = acceleration[6:], acceleration[:6]
+    functions["inverse: kinematics + Newton-Euler pass"] = lambda: _inverse_passes(
+        loop, model.data, ws.data, *arrays, ddq, base_ddq)
     times = best_times(functions, repeat, min_time)
     times = {name: value / loop for name, value in times.items()}
     times.update(best_times({
         "entry from Python": lambda: _checked_unloaded(ws.address, *arrays, False, tau, False,
                                                        ws.zero_twist),
         "public call": lambda: softloco.forward_dynamics(model, state, joint_torque=tau,
-                                                         workspace=ws)}, repeat, min_time))
+                                                         workspace=ws),
+        "public inverse call": lambda: softloco.inverse_dynamics(
+            model, state, joint_acceleration=ddq, base_acceleration=base_ddq, workspace=ws)},
+        repeat, min_time))
     return times
 
 
