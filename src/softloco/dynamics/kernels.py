@@ -79,18 +79,23 @@ def _copy_pose(source, out):
 @numba.njit(cache=True, inline="always")
 def _rotate_twist_into(g, x, out):
     """out = Ad(R) x, R the rotation of the pose g (its translation not used): a twist or
-    wrench (6,) from the axes of g into the reference axes, about the same point."""
+    wrench (6,) from the axes of g into the reference axes, about the same point. Its inputs
+    are read into locals first (:func:`~softloco.spatial.action.compose_into` says why)."""
+    x0, x1, x2, x3, x4, x5 = x[0], x[1], x[2], x[3], x[4], x[5]
     for r in range(3):
-        out[r] = g[r, 0] * x[0] + g[r, 1] * x[1] + g[r, 2] * x[2]
-        out[3 + r] = g[r, 0] * x[3] + g[r, 1] * x[4] + g[r, 2] * x[5]
+        g0, g1, g2 = g[r, 0], g[r, 1], g[r, 2]
+        out[r] = g0 * x0 + g1 * x1 + g2 * x2
+        out[3 + r] = g0 * x3 + g1 * x4 + g2 * x5
 
 
 @numba.njit(cache=True, inline="always")
 def _unrotate_twist_into(g, x, out):
     """out = Ad(R)^-1 x = Ad(R)^T x (R as in :func:`_rotate_twist_into`)."""
+    x0, x1, x2, x3, x4, x5 = x[0], x[1], x[2], x[3], x[4], x[5]
     for r in range(3):
-        out[r] = g[0, r] * x[0] + g[1, r] * x[1] + g[2, r] * x[2]
-        out[3 + r] = g[0, r] * x[3] + g[1, r] * x[4] + g[2, r] * x[5]
+        g0, g1, g2 = g[0, r], g[1, r], g[2, r]
+        out[r] = g0 * x0 + g1 * x1 + g2 * x2
+        out[3 + r] = g0 * x3 + g1 * x4 + g2 * x5
 
 
 @numba.njit(cache=True, inline="always")
@@ -111,8 +116,8 @@ def _any_exponential(joint_kind):
 
 @numba.njit(cache=True)
 def exponential_joint_motions(model, ws, q, dq):
-    """Relative poses ``exp_g``, body-frame motion subspaces ``exp_S`` and ``exp_nu = dS/dt dq``
-    of every exponential joint (rows of other joints untouched).
+    """Relative poses ``joint_g``, body-frame motion subspaces ``joint_S`` and
+    ``joint_nu = dS/dt dq`` of every exponential joint (rows of other joints untouched).
 
     ``g = placement @ exp((offset + B q)^)``, ``S_local = T(offset + B q) B`` and
     ``nu_local = dT/dt B dq`` (T the right tangent operator of SE(3)), T and dT/dt in 3x3
@@ -121,7 +126,7 @@ def exponential_joint_motions(model, ws, q, dq):
     """
     joint_kind, joint_dof, v_start = model.joint_kind, model.joint_dof, model.v_start
     psi, psi_dot, exp_psi = ws.psi, ws.psi_dot, ws.exp_psi
-    exp_g, exp_S, exp_nu = ws.exp_g, ws.exp_S, ws.exp_nu
+    joint_g, joint_S, joint_nu = ws.joint_g, ws.joint_S, ws.joint_nu
     basis, offset, placement = model.joint_basis, model.joint_offset, model.joint_placement
     for j in range(1, joint_kind.shape[0]):
         if joint_kind[j] != JOINT_EXPONENTIAL:
@@ -136,9 +141,9 @@ def exponential_joint_motions(model, ws, q, dq):
         # one evaluation of the trigonometric coefficients serves the pose, T and dT/dt
         abc, a, b = exponential_coefficients(psi[3] * psi[3] + psi[4] * psi[4] + psi[5] * psi[5])
         exp_se3_with_into(psi, abc, exp_psi)
-        compose_into(placement[j], exp_psi, exp_g[j])
-        tangent_se3_columns_into(psi, a, B, d, exp_S[j])          # T(psi) B, 3x3 blocks
-        tangent_se3_rate_blocks_into(psi, psi_dot, a, b, exp_nu[j])
+        compose_into(placement[j], exp_psi, joint_g[j])
+        tangent_se3_columns_into(psi, a, B, d, joint_S[j])          # T(psi) B, 3x3 blocks
+        tangent_se3_rate_blocks_into(psi, psi_dot, a, b, joint_nu[j])
 @numba.njit(cache=True, inline="always")
 def joint_motion_into(kind, placement, basis, q, g_rel, S_local, nu_local):
     """Relative pose, motion subspace and velocity-product acceleration of a fixed, revolute or
@@ -164,7 +169,8 @@ def joint_motion_into(kind, placement, basis, q, g_rel, S_local, nu_local):
         # placement @ exp(q b^), b = (0, w): rotation by theta = |w| q about a = w / |w|,
         # exp(theta a^) = cos I + sin a^ + (1 - cos) a a^T
         norm = math.sqrt(basis[3, 0] ** 2 + basis[4, 0] ** 2 + basis[5, 0] ** 2)
-        a0, a1, a2 = basis[3, 0] / norm, basis[4, 0] / norm, basis[5, 0] / norm
+        inverse = 1.0 / norm
+        a0, a1, a2 = basis[3, 0] * inverse, basis[4, 0] * inverse, basis[5, 0] * inverse
         cos, sin = math.cos(norm * q[0]), math.sin(norm * q[0])
         vers = 1.0 - cos
         r00, r01, r02 = cos + vers * a0 * a0, vers * a0 * a1 - sin * a2, vers * a0 * a2 + sin * a1
@@ -235,10 +241,9 @@ def kinematics_pass(model, ws, base_pose, base_twist, q, dq):
         model.joint_kind
     has_modal, modal_index = model.has_modal, model.modal_index
     poses, V, S, c, distal, V_distal = ws.poses, ws.V, ws.S, ws.c, ws.distal, ws.V_distal
-    relative, scratch, arm, g_rel, S_local = ws.relative, ws.scratch, ws.arm, ws.g_rel, \
-        ws.S_local
-    body_twist, body_pose, nu_local = ws.body_twist, ws.body_pose, ws.nu_local
-    exp_g, exp_S, exp_nu = ws.exp_g, ws.exp_S, ws.exp_nu
+    relative, scratch, arm = ws.relative, ws.scratch, ws.arm
+    body_twist, body_pose = ws.body_twist, ws.body_pose
+    joint_g, joint_S, joint_nu = ws.joint_g, ws.joint_S, ws.joint_nu
     joint_placement, joint_basis = model.joint_placement, model.joint_basis
     if _any_exponential(joint_kind):
         exponential_joint_motions(model, ws, q, dq)
@@ -253,12 +258,13 @@ def kinematics_pass(model, ws, base_pose, base_twist, q, dq):
     for j in range(parent.shape[0]):
         if j > 0:
             i, d, s = parent[j], joint_dof[j], v_start[j]
-            if joint_kind[j] == JOINT_EXPONENTIAL:      # from exponential_joint_motions
-                relative_pose, subspace, rate = exp_g[j], exp_S[j], exp_nu[j]
-            else:
+            # every joint's motion in its rows of joint_g, joint_S, joint_nu (exponential
+            # joints': from exponential_joint_motions): one array for each, where choosing
+            # between a joint's rows and a scratch array cost about 10 ns per body
+            if joint_kind[j] != JOINT_EXPONENTIAL:
                 joint_motion_into(joint_kind[j], joint_placement[j], joint_basis[j],
-                                  q[s:s + d], g_rel, S_local, nu_local)
-                relative_pose, subspace, rate = g_rel, S_local, nu_local
+                                  q[s:s + d], joint_g[j], joint_S[j], joint_nu[j])
+            relative_pose, subspace, rate = joint_g[j], joint_S[j], joint_nu[j]
             modal_parent = has_modal and modal_index[i, 0] > 0
             compose_into(distal[i] if modal_parent else poses[i], relative_pose,
                          poses[j])                                                  # eq. 51
@@ -311,7 +317,8 @@ PIVOT_TOLERANCE = 1e-12
 @numba.njit(cache=True, inline="always")
 def _spd_inverse(D, n, out, L, L_inv):
     """out[:n, :n] = D[:n, :n]^-1 for a symmetric positive definite D, by Cholesky
-    (D = L L^T, D^-1 = L^-T L^-1: exactly symmetric). ``L`` and ``L_inv`` are (n, n) scratch.
+    (D = L L^T, D^-1 = L^-T L^-1: exactly symmetric). ``L`` and ``L_inv`` are (n, n) scratch
+    (L's strict lower triangle and L^-1 are written).
 
     Returns the smallest pivot relative to its diagonal entry, ``min_k L_kk^2 / D_kk`` (1 for a
     diagonal D, about 1 / cond for a badly coupled one). At or below :data:`PIVOT_TOLERANCE`, D
@@ -326,19 +333,21 @@ def _spd_inverse(D, n, out, L, L_inv):
         if ratio <= PIVOT_TOLERANCE:
             return ratio
         smallest = min(smallest, ratio)
-        L[k, k] = math.sqrt(pivot)
+        # L's diagonal is not needed, only its reciprocal (the diagonal of L^-1): one division
+        # per column instead of one per entry (a division costs several products)
+        reciprocal = 1.0 / math.sqrt(pivot)
+        L_inv[k, k] = reciprocal
         for r in range(k + 1, n):
             value = D[r, k]
             for m in range(k):
                 value -= L[r, m] * L[k, m]
-            L[r, k] = value / L[k, k]
+            L[r, k] = value * reciprocal
     for col in range(n):                      # L^-1, lower triangular
-        L_inv[col, col] = 1.0 / L[col, col]
         for r in range(col + 1, n):
             value = 0.0
             for m in range(col, r):
                 value -= L[r, m] * L_inv[m, col]
-            L_inv[r, col] = value / L[r, r]
+            L_inv[r, col] = value * L_inv[r, r]
     for r in range(n):                        # (L^-T L^-1)_rc, one triangle mirrored
         for col in range(r, n):
             value = 0.0
@@ -442,11 +451,13 @@ def _free_single_dof(K, C, IA, pA, S, U, u, D_inv, c, Ia, pa, j, s, q, dq, tau_i
     magnitude = 0.0
     u_s = tau_imposed[s] - K[s, 0] * q[s] - C[s, 0] * dq[s]
     U_c = 0.0
-    for r in range(6):
-        value, bias = 0.0, 0.0
-        for col in range(6):
-            value += IA[j, r, col] * S[s, col]
-            bias += IA[j, r, col] * c[j, col]
+    s0, s1, s2, s3, s4, s5 = S[s, 0], S[s, 1], S[s, 2], S[s, 3], S[s, 4], S[s, 5]
+    c0, c1, c2, c3, c4, c5 = c[j, 0], c[j, 1], c[j, 2], c[j, 3], c[j, 4], c[j, 5]
+    for r in range(6):         # S and c in locals: not reloaded after each store to U and pa
+        m0, m1, m2, m3, m4, m5 = IA[j, r, 0], IA[j, r, 1], IA[j, r, 2], IA[j, r, 3], \
+            IA[j, r, 4], IA[j, r, 5]
+        value = m0 * s0 + m1 * s1 + m2 * s2 + m3 * s3 + m4 * s4 + m5 * s5
+        bias = m0 * c0 + m1 * c1 + m2 * c2 + m3 * c3 + m4 * c4 + m5 * c5
         U[s, r] = value
         pa[r] = pA[j, r] + bias
         k += S[s, r] * value
@@ -519,23 +530,27 @@ def _free_three_dof(K, C, IA, pA, S, U, u, D_inv, c, Ia, pa, j, s, q, dq, tau_im
             ratio = min(ratio, diagonal / magnitude)
         elif magnitude == 0.0:
             ratio = 0.0
-    l00 = l10 = l20 = l11 = l21 = l22 = math.nan
-    if ratio > PIVOT_TOLERANCE:  # Cholesky k = L L^T, pivots relative to their diagonal
-        l00 = math.sqrt(k00)
-        l10, l20 = k01 / l00, k02 / l00
+    # Cholesky k = L L^T with the reciprocals i_aa = 1 / l_aa (three divisions, no other: a
+    # division costs several products), each pivot judged against its diagonal entry by a
+    # product and divided only to report a singular one
+    l10 = l20 = l21 = i00 = i11 = i22 = math.nan
+    if ratio > PIVOT_TOLERANCE:
+        i00 = 1.0 / math.sqrt(k00)
+        l10, l20 = k01 * i00, k02 * i00
         pivot = k11 - l10 * l10
-        ratio = pivot / k11
-        if ratio > PIVOT_TOLERANCE:
-            l11 = math.sqrt(pivot)
-            l21 = (k12 - l20 * l10) / l11
+        if pivot <= PIVOT_TOLERANCE * k11:
+            ratio = pivot / k11
+        else:
+            i11 = 1.0 / math.sqrt(pivot)
+            l21 = (k12 - l20 * l10) * i11
             pivot = k22 - l20 * l20 - l21 * l21
-            ratio = min(ratio, pivot / k22)
-            if ratio > PIVOT_TOLERANCE:
-                l22 = math.sqrt(pivot)
+            if pivot <= PIVOT_TOLERANCE * k22:
+                ratio = pivot / k22
+            else:
+                i22 = 1.0 / math.sqrt(pivot)
     if ratio <= PIVOT_TOLERANCE:
         raise SingularInertiaError(j, ratio)
-    i00, i11, i22 = 1.0 / l00, 1.0 / l11, 1.0 / l22                    # L^-1
-    i10 = -l10 * i00 * i11
+    i10 = -l10 * i00 * i11                                              # L^-1
     i21 = -l21 * i11 * i22
     i20 = -(l20 * i00 + l21 * i10) * i22
     e00, e01, e02 = i00 * i00 + i10 * i10 + i20 * i20, i10 * i11 + i20 * i21, i20 * i22
