@@ -43,7 +43,6 @@ from softloco.dynamics.kernels import dynamics_passes, kinematics_pass
 from softloco.dynamics.points import new_point_motion, point_kinematics, project_point_loads
 from softloco.loads.flows import flow_into
 from softloco.loads.points import (
-    FLOW_GIVEN,
     compile_point_loads,
     evaluate_point_loads,
     new_point_scratch,
@@ -109,7 +108,6 @@ def evaluation_split(model, loads, state, t, compiled=False):
     force, modal = np.zeros(model.nv), np.zeros((model.nb, NE, 6 + NE))
     gravity = np.asarray(model.gravity, dtype=float)
     positions = np.ascontiguousarray(poses[points.body, :3, 3])
-    given = table._replace(flow=np.full_like(table.flow, FLOW_GIVEN))   # the flow left out
     stages = {
         "tree kinematics": lambda: kinematics_pass(model.data, workspace.data, state.base_pose,
                                                    state.base_twist, state.q, state.dq),
@@ -118,7 +116,8 @@ def evaluation_split(model, loads, state, t, compiled=False):
         "ambient flow": lambda: [flow_into(table.flows, f, positions, t, scratch.velocity,
                                            scratch.gradient, scratch.rate)
                                  for f in range(table.flows.kind.shape[0])],
-        "load densities": lambda: point_load_densities(given, motion, t, gravity, scratch),
+        "load densities": lambda: point_load_densities(table, motion, t, gravity, scratch,
+                                                        True),   # the flow left out
         "projection": lambda: project_point_loads(points, model.modal_index, motion,
                                                   scratch.density, scratch.added, True, wrench,
                                                   added, force, modal),
@@ -137,12 +136,12 @@ def evaluation_split(model, loads, state, t, compiled=False):
     loops = {
         "point kinematics": (point_kinematics, (points, modal_index, poses, twists, state.q,
                                                 state.dq, motion)),
-        "load densities": (point_load_densities, (given, motion, t, gravity, scratch)),
+        "load densities": (point_load_densities, (table, motion, t, gravity, scratch, True)),
         "projection": (project_point_loads, (points, modal_index, motion, scratch.density,
                                              scratch.added, True, wrench, added, force, modal)),
         "all point loads": (evaluate_point_loads, (table, points, modal_index, gravity, t, poses,
                                                    twists, state.q, state.dq, motion, scratch,
-                                                   wrench, added, force, modal)),
+                                                   wrench, added, force, modal, False)),
     }
     times = {name: 1e6 * _best_compiled(*loop) for name, loop in loops.items()}
     times["ambient flow"] = 1e6 * sum(

@@ -51,15 +51,33 @@ def test_velocity_columns_are_those_of_a_whole_jacobian(fish):
     old, whole = np.zeros((n, n)), np.zeros((n, n))
     _jacobian(system, 0.1, y_old, old)
     counters = _jacobian(system, 0.2, y_new, whole)
-    assert counters[C_JAC_CURRENT] == JAC_FULL and counters[C_NFEV] == n
+    assert counters[C_JAC_CURRENT] == JAC_FULL and counters[C_NFEV] == n + 1  # (the flow at y)
     part = old.copy()
     counters = _jacobian(system, 0.2, y_new, part, velocities_only=True)
     assert counters[C_JAC_CURRENT] == JAC_VELOCITIES and counters[C_NJEV] == 1
-    assert counters[C_NFEV] == velocity.size
+    assert counters[C_NFEV] == velocity.size + 1
     np.testing.assert_array_equal(part[:, velocity], whole[:, velocity])
     np.testing.assert_array_equal(part[:6, :6], whole[:6, :6])    # exact kinematic rows
     np.testing.assert_array_equal(part[6:, position], old[6:, position])
     assert np.abs(old[6:, position] - whole[6:, position]).max() > 0.0  # (a real change)
+
+
+def test_velocity_columns_reuse_the_flow_to_the_bit(fish):
+    """The velocity columns, which reuse the flow sampled once at y, equal to the bit the
+    forward differences of evaluations that sample the street themselves."""
+    system, nq, (_, y) = fish
+    n, t = y.size, 0.2
+    jac = np.zeros((n, n))
+    _jacobian(system, t, y, jac)
+    f, fp = np.empty(n), np.empty(n)
+    derivative(system, t, np.eye(4), y, f)
+    rows = np.r_[6:12, Q_START + nq:n]
+    for col in (6, 9, Q_START + nq, Q_START + nq + 3, n - 1):
+        perturbed = y.copy()
+        perturbed[col] = y[col] + np.sqrt(np.finfo(float).eps) * max(abs(y[col]), 1e-8 / RTOL)
+        derivative(system, t, np.eye(4), perturbed, fp)
+        expected = (fp[rows] - f[rows]) / (perturbed[col] - y[col])
+        np.testing.assert_array_equal(jac[rows, col], expected)
 
 
 def test_velocity_columns_equal_central_differences(fish):

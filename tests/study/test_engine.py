@@ -105,7 +105,9 @@ def _command(study, out):
 
 
 def test_interrupt_stops_cleanly_and_the_study_resumes(tmp_path, cluster):
-    study = write_study(tmp_path, GRID.format(duration=60.0))      # about 0.3 s a case
+    # about 0.7 s a case (0.18 s at 60 s simulated left the last six cases under a second to
+    # finish before the signal was handled, and a loaded CI machine once lost the race)
+    study = write_study(tmp_path, GRID.format(duration=240.0))
     out = tmp_path / "out"
     env = {**os.environ, "PYTHONPATH": str(Path(__file__).parents[2] / "src")}
     process = subprocess.Popen(_command(study, out), env=env, stdout=subprocess.PIPE,

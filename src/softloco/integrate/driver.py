@@ -145,7 +145,7 @@ def _sample(system, anchor, value, index, samples, records):
     twist = value[6:12]
     q_eff, dq_eff, base_acc, ddq, tau, body_wrench, _, _ = evaluate(
         system, samples.times[index], pose, twist, value[Q_START:Q_START + nq],
-        value[Q_START + nq:zs], value[zs:], np.empty(system.nc), True)
+        value[Q_START + nq:zs], value[zs:], np.empty(system.nc), True, False)
     records.base_acceleration[index] = base_acc      # (views into the workspace: copied now)
     records.q[index] = q_eff
     records.dq[index] = dq_eff

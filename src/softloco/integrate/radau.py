@@ -19,6 +19,7 @@ import math
 import numba
 import numpy as np
 
+from softloco._numba_cache import opaque
 from softloco.integrate.carry import (
     C_JAC_CURRENT,
     C_NFEV,
@@ -27,7 +28,7 @@ from softloco.integrate.carry import (
 )
 from softloco.integrate.explicit import rms_norm
 from softloco.integrate.linalg import lu_factor, lu_solve
-from softloco.integrate.system import Q_START, derivative
+from softloco.integrate.system import Q_START, derivative, state_rates
 from softloco.integrate.tableaus import (
     RADAU_C,
     RADAU_E,
@@ -63,10 +64,15 @@ def jacobian(system, t, anchor, y, f, rtol, atol, jac, counters, velocities_only
 
     ``velocities_only``: recompute the kinematic rows and the columns of the velocities
     (eta_0, dq, z) only, keeping the position columns of ``jac`` (n - 6 - nq evaluations
-    instead of n). On the dead fish in the vortex street the velocity columns are where the
-    Jacobian changes (the hydrodynamic forces' dependence on the relative velocity): over one
-    to three samples of the run they move the Newton contraction rate by 1e-3 to 6e-3, the
-    position columns by 3e-5 to 1.4e-4.
+    instead of n, one more where the point loads have a flow). On the dead fish in the vortex
+    street the velocity columns are where the Jacobian changes (the hydrodynamic forces'
+    dependence on the relative velocity): over one to three samples of the run they move the
+    Newton contraction rate by 1e-3 to 6e-3, the position columns by 3e-5 to 1.4e-4.
+
+    The position columns come first; the velocity columns, which do not move the material
+    points, then reuse the ambient flow that one evaluation at y samples for them
+    (:func:`~softloco.integrate.system.state_rates`, ``flow_given``): the same values, without
+    the flow's cost per column (the vortex street: 14.5 of the fish's 57 us per evaluation).
     """
     n = y.shape[0]
     nq = system.nq
@@ -83,23 +89,41 @@ def jacobian(system, t, anchor, y, f, rtol, atol, jac, counters, velocities_only
             jac[r, col] = half_ad[r, col]
     perturbed = y.copy()
     fp = np.empty(n)
-    for col in range(n):
-        if Q_START <= col < Q_START + 2 * nq and system.imposed[(col - Q_START) % nq]:
-            continue   # imposed coordinates: the right-hand side does not depend on them
-        if velocities_only and _is_position(col, nq):
-            continue
-        delta = _SQRT_EPS * max(abs(y[col]), atol[col] / rtol)
-        perturbed[col] = y[col] + delta
-        delta = perturbed[col] - y[col]
-        derivative(system, t, anchor, perturbed, fp)
-        perturbed[col] = y[col]
+    if not velocities_only:
+        for col in range(n):
+            if _is_position(col, nq):
+                _difference_column(system, t, anchor, y, f, rtol, atol, jac, counters, col,
+                                   perturbed, fp, opaque(False))
+    flow_given = system.point_loads.flows.kind.shape[0] > 0
+    if flow_given:                 # the flow at y's points, for the velocity columns
+        derivative(system, t, anchor, y, fp)
         counters[C_NFEV] += 1
-        for r in range(6, 12):
-            jac[r, col] = (fp[r] - f[r]) / delta
-        for r in range(Q_START + nq, n):
-            jac[r, col] = (fp[r] - f[r]) / delta
+    for col in range(n):
+        if not _is_position(col, nq):
+            _difference_column(system, t, anchor, y, f, rtol, atol, jac, counters, col,
+                               perturbed, fp, opaque(flow_given))
     counters[C_NJEV] += 1
     counters[C_JAC_CURRENT] = JAC_VELOCITIES if velocities_only else JAC_FULL
+
+
+@numba.njit(cache=True, inline="always")
+def _difference_column(system, t, anchor, y, f, rtol, atol, jac, counters, col, perturbed, fp,
+                       flow_given):
+    """Column ``col`` of the dynamic rows of ``jac`` by a forward difference from (y, f);
+    ``perturbed`` is y on entry and on return, ``fp`` work (n,)."""
+    nq = system.nq
+    if Q_START <= col < Q_START + 2 * nq and system.imposed[(col - Q_START) % nq]:
+        return     # imposed coordinates: the right-hand side does not depend on them
+    delta = _SQRT_EPS * max(abs(y[col]), atol[col] / rtol)
+    perturbed[col] = y[col] + delta
+    delta = perturbed[col] - y[col]
+    state_rates(system, t, anchor, perturbed, fp, flow_given)
+    perturbed[col] = y[col]
+    counters[C_NFEV] += 1
+    for r in range(6, 12):
+        jac[r, col] = (fp[r] - f[r]) / delta
+    for r in range(Q_START + nq, y.shape[0]):
+        jac[r, col] = (fp[r] - f[r]) / delta
 
 
 @numba.njit(cache=True, inline="always")

@@ -244,10 +244,11 @@ def _add_into(total, part):
 
 
 @numba.njit(cache=True, inline="always")
-def _loads(system, t, base_pose, base_twist, q, dq, tau):
+def _loads(system, t, base_pose, base_twist, q, dq, tau, flow_given):
     """External wrenches (nb, 6), added inertias (nb, 6, 6) and added modal inertias
     (nb, NE, 6 + NE) of the point loads and the Python loads (empty arrays without any); adds
-    their generalized forces and the Python torques to tau."""
+    their generalized forces and the Python torques to tau (``flow_given`` as
+    :func:`state_rates`)."""
     point_loads = system.point_loads.kind.shape[0] > 0
     if not system.python_forces and not point_loads:
         return np.zeros((0, 6)), np.zeros((0, 6, 6)), np.zeros((0, 0, 0))
@@ -260,7 +261,7 @@ def _loads(system, t, base_pose, base_twist, q, dq, tau):
         force = np.empty(system.nv)
         evaluate_point_loads(system.point_loads, system.points, system.modal_index,
                              system.gravity, t, poses, twists, q, dq, system.motion,
-                             system.scratch, wrench, added, force, modal)
+                             system.scratch, wrench, added, force, modal, opaque(flow_given))
         tau += force
     if system.python_forces:        # copies: a Python load may keep what it is given
         python_wrench, python_added, extra, python_modal = _call_python_forces(
@@ -295,7 +296,7 @@ def _with_base_control_typed(control, base_pose, base_twist, z, z_rate, wrench, 
 
 
 @numba.njit(cache=True, inline="always")
-def evaluate(system, t, base_pose, base_twist, q, dq, z, z_rate, full_outputs):
+def evaluate(system, t, base_pose, base_twist, q, dq, z, z_rate, full_outputs, flow_given):
     """All outputs of the mixed dynamics at one state, laws, controllers and loads applied: the
     kinematics pass, the loads on the poses and twists it wrote, then the dynamics passes
     (:mod:`softloco.dynamics.kernels`); the rates of the controller states ``z`` (nc,) are
@@ -304,13 +305,15 @@ def evaluate(system, t, base_pose, base_twist, q, dq, z, z_rate, full_outputs):
     Returns ``q, dq`` (imposed coordinates from their laws) and views into the workspace: base
     acceleration (6,), ddq (nv,), actuation torques (nv,), interbody wrenches (nb, 6), body
     accelerations (nb, 6), poses (nb, 4, 4) (the wrenches and body accelerations only with
-    ``full_outputs``). The next evaluation overwrites the views.
+    ``full_outputs``). The next evaluation overwrites the views. ``flow_given`` as
+    :func:`state_rates`.
     """
     q_eff, dq_eff, ddq_imposed, tau = joint_inputs(system, t, base_pose, base_twist, q, dq, z,
                                                    z_rate)
     ws = system.workspace
     kinematics_pass(system.model, ws, base_pose, base_twist, q_eff, dq_eff)
-    wrench, added, modal = _loads(system, t, base_pose, base_twist, q_eff, dq_eff, tau)
+    wrench, added, modal = _loads(system, t, base_pose, base_twist, q_eff, dq_eff, tau,
+                                  flow_given)
     wrench = _with_base_control(system.laws.base, base_pose, base_twist, z, z_rate, wrench, tau,
                                 system.modal_index.shape[0])
     # full_outputs is a literal of the callers: opaque() makes it a plain bool, so that the
@@ -329,15 +332,24 @@ def chart_pose(anchor, theta):
     return pose
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def derivative(system, t, anchor, y, out):
     """Write dy/dt (n,) at time t (s) of the state y (n,) in the chart of ``anchor`` into out."""
+    state_rates(system, t, anchor, y, out, opaque(False))
+
+
+@numba.njit(cache=True)
+def state_rates(system, t, anchor, y, out, flow_given):
+    """:func:`derivative`; ``flow_given`` True: the point loads' ambient flow is the one their
+    scratch arrays hold, which an evaluation at the same time and positions (base pose, q)
+    wrote: the Jacobian's velocity columns (``radau.jacobian``) do not sample the flow again
+    for every column. The one compiled right-hand side (``derivative`` inlines a call)."""
     nq, zs = system.nq, controller_start(system)
     theta, twist = y[0:6], y[6:12]
     pose = chart_pose(anchor, theta)
     q_eff, dq_eff, base_acc, ddq, _, _, _, _ = evaluate(
         system, t, pose, twist, y[Q_START:Q_START + nq], y[Q_START + nq:zs], y[zs:], out[zs:],
-        False)
+        False, flow_given)
     tangent_se3_inv_into(theta, twist, out[0:6], np.empty((2, 6)))
     out[6:12] = base_acc
     out[Q_START:Q_START + nq] = dq_eff

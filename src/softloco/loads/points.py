@@ -197,11 +197,11 @@ def new_point_scratch(n):
 # ---------------------------------------------------------------------------------------------
 
 @numba.njit(cache=True)
-def _flow_at_points(flows, f, motion, first, n, scratch, t):
+def _flow_at_points(flows, f, motion, first, n, scratch, t, flow_given):
     """The flow row f at the n points from ``first`` into the scratch arrays (zero at rest;
-    left as the caller wrote them for FLOW_GIVEN)."""
+    left as the caller wrote them for FLOW_GIVEN, or for every row if ``flow_given``)."""
     stop = first + n
-    if f == FLOW_GIVEN:
+    if f == FLOW_GIVEN or flow_given:
         return
     if f == FLUID_AT_REST:
         scratch.velocity[first:stop] = 0.0
@@ -216,10 +216,13 @@ def _flow_at_points(flows, f, motion, first, n, scratch, t):
 
 
 @numba.njit(cache=True)
-def point_load_densities(loads, motion, t, gravity, scratch):
+def point_load_densities(loads, motion, t, gravity, scratch, flow_given):
     """Sum every load of ``loads`` (LoadTable) into ``scratch.density`` (np, 6) and
     ``scratch.added`` (np, 6, 6) (point frames), at time t (s), points moving as ``motion``,
-    ``gravity`` (3,) world (the model's)."""
+    ``gravity`` (3,) world (the model's). ``flow_given``: the scratch's ambient flow (velocity,
+    gradient, rate) is already the flow at these points' positions at t, written by an
+    evaluation at the same positions (the Jacobian's velocity columns), and is not sampled
+    again."""
     # the fields are read once: a NamedTuple field read in a loop costs a reference count
     density, added_density, info = scratch.density, scratch.added, scratch.info
     velocity, gradient, rate = scratch.velocity, scratch.gradient, scratch.rate
@@ -241,7 +244,7 @@ def point_load_densities(loads, motion, t, gravity, scratch):
         n = count + (1 if end >= 0 else 0)       # the end point follows the set's points
         for a in range(3):
             buoyancy[a] = gravity[a] * scalars[1]
-        _flow_at_points(loads.flows, loads.flow[load], motion, first, n, scratch, t)
+        _flow_at_points(loads.flows, loads.flow[load], motion, first, n, scratch, t, flow_given)
         for k in range(n):
             i, c = first + k, row + k
             if kind == LOAD_HYDRODYNAMICS:
@@ -277,21 +280,23 @@ def point_load_densities(loads, motion, t, gravity, scratch):
 
 @numba.njit(cache=True)
 def evaluate_point_loads(loads, points, modal_index, gravity, t, body_poses, body_twists, q, dq,
-                         motion, scratch, wrench, added_body, force, added_modal):
+                         motion, scratch, wrench, added_body, force, added_modal, flow_given):
     """Point kinematics, loads and projection in one call: writes the bodies' ``wrench``
     (nb, 6), ``added_body`` (nb, 6, 6), the modal ``force`` (nv,) and ``added_modal``
-    (nb, NE, 6 + NE) of :func:`~softloco.dynamics.points.project_point_loads`."""
+    (nb, NE, 6 + NE) of :func:`~softloco.dynamics.points.project_point_loads`
+    (``flow_given`` as :func:`point_load_densities`)."""
     point_kinematics(points, modal_index, body_poses, body_twists, q, dq, motion)
     loads_onto_bodies(loads, points, modal_index, gravity, t, motion, scratch, wrench,
-                      added_body, force, added_modal)
+                      added_body, force, added_modal, flow_given)
 
 
 @numba.njit(cache=True)
 def loads_onto_bodies(loads, points, modal_index, gravity, t, motion, scratch, wrench,
-                      added_body, force, added_modal):
+                      added_body, force, added_modal, flow_given):
     """The loads' densities at points moving as ``motion``, projected onto the bodies and
-    modes (outputs as :func:`evaluate_point_loads`), the static added inertia included."""
-    point_load_densities(loads, motion, t, gravity, scratch)
+    modes (outputs as :func:`evaluate_point_loads`), the static added inertia included
+    (``flow_given`` as :func:`point_load_densities`)."""
+    point_load_densities(loads, motion, t, gravity, scratch, flow_given)
     project_point_loads(points, modal_index, motion, scratch.density, scratch.added,
                         opaque(True), wrench, added_body, force, added_modal)  # (as from Python)
     static = loads.static_added
@@ -356,7 +361,7 @@ class PointLoad:
                 _python_flow_into(entry, motion, first, count + (end >= 0), t, scratch)
         try:
             loads_onto_bodies(table, points, model.modal_index, gravity, t, motion, scratch,
-                              *out)
+                              *out, False)
         except FlowDomainError as error:
             raise flow_domain_error(error, rows) from None
         return (motion, scratch, *out)
