@@ -99,26 +99,31 @@ def test_a_raising_case_is_recorded_failed_and_the_others_complete(tmp_path, clu
 
 
 def _command(study, out):
-    code = ("import sys; from softloco.cli import main; sys.exit(main())")
+    # Ctrl-C as at a terminal: a suite started in the background of a non-interactive shell
+    # passes SIGINT on ignored, and the study would rightly ignore it too
+    code = ("import signal, sys; signal.signal(signal.SIGINT, signal.default_int_handler); "
+            "from softloco.cli import main; sys.exit(main())")
     return [sys.executable, "-c", code, "study", str(study), "--out", str(out), "--workers",
             "2", "--no-plots", "--no-progress"]
 
 
 def test_interrupt_stops_cleanly_and_the_study_resumes(tmp_path, cluster):
-    # about 0.7 s a case (0.18 s at 60 s simulated left the last six cases under a second to
-    # finish before the signal was handled, and a loaded CI machine once lost the race)
-    study = write_study(tmp_path, GRID.format(duration=240.0))
+    study = write_study(tmp_path, GRID.format(duration=60.0))      # about 0.2 s a case
     out = tmp_path / "out"
     env = {**os.environ, "PYTHONPATH": str(Path(__file__).parents[2] / "src")}
     process = subprocess.Popen(_command(study, out), env=env, stdout=subprocess.PIPE,
                                stderr=subprocess.PIPE, text=True)
-    deadline = time.monotonic() + 240
+    # the first cases wait for the client and the workers to load (or, on a cold cache,
+    # compile) the kernels: minutes on a loaded 2-core machine
+    deadline, sent = time.monotonic() + 900, False
     while time.monotonic() < deadline and process.poll() is None:
         if len(list((out / "cases").glob("*.json"))) >= 2 if (out / "cases").exists() else 0:
             process.send_signal(signal.SIGINT)
+            sent = True
             break
         time.sleep(0.05)
-    stdout, stderr = process.communicate(timeout=120)
+    stdout, stderr = process.communicate(timeout=300)
+    assert sent, f"no interrupt sent: the study ended first ({process.returncode}): {stdout}"
     assert process.returncode == 130, stderr
     assert "interrupted" in stderr and "Traceback" not in stderr
     assert "distributed" not in stderr and "Warning" not in stderr     # our output only
